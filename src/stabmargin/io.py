@@ -60,6 +60,13 @@ class MarkerData:
     def has(self, label: str) -> bool:
         return label in self.labels
 
+    def subset(self, labels: list[str]) -> "MarkerData":
+        """The markers of ``labels`` that the file has, in that order."""
+        keep = [lab for lab in labels if lab in self.labels]
+        idx = [self.labels.index(lab) for lab in keep]
+        return MarkerData(self.points_m[:, idx, :], keep, self.rate_hz, self.first_frame,
+                          self.source, dict(self.meta))
+
 
 def parse_axis_map(axis_map: dict[str, str]) -> np.ndarray:
     """Rotation matrix R (3×3) with ``lab = R @ file`` from a mapping like
@@ -157,6 +164,6 @@ def write_c3d(path: str | Path, points_m: np.ndarray, labels: list[str], rate_hz
     c3d["data"]["points"] = data
     c3d["data"]["meta_points"]["residuals"] = residuals
     c3d["header"]["points"]["first_frame"] = first_frame - 1
-    tmp = path.with_name(path.name + ".part")
+    tmp = path.with_name(path.stem + ".part.c3d")
     c3d.write(str(tmp))
     tmp.replace(path)

@@ -52,6 +52,28 @@ class MarkerSet:
                    platform=spec.get("platform", []), trochanters=spec.get("trochanters", []),
                    xiphoid=spec.get("xiphoid"), description=spec.get("description", ""))
 
+    def referenced_markers(self) -> list[str]:
+        """Every physical marker label the set refers to (landmarks, BoS, platform, ...)."""
+        found: list[str] = []
+
+        def walk(node):
+            if isinstance(node, str):
+                if node not in self.landmarks and node not in found:
+                    found.append(node)
+            elif isinstance(node, dict):
+                if "hip_joint_centre" in node:
+                    walk(["LASI", "RASI", "LPSI", "RPSI"])
+                for key, value in node.items():
+                    if key not in ("side", "distance_m", "hip_joint_centre"):
+                        walk(value)
+            elif isinstance(node, list):
+                for item in node:
+                    walk(item)
+
+        walk(list(self.landmarks.values()))
+        walk([*self.bos.values(), self.platform, self.trochanters, self.xiphoid or []])
+        return found
+
     def cluster_definitions(self) -> dict[str, dict]:
         """Landmarks defined in a cluster frame (need a static-trial calibration)."""
         return {k: v["cluster"] for k, v in self.landmarks.items() if "cluster" in v}

@@ -1,0 +1,86 @@
+import numpy as np
+import pytest
+
+from stabmargin.io import C3DReadError, parse_axis_map, read_c3d, write_c3d
+from stabmargin.preprocessing import fill_gaps, find_runs
+
+
+@pytest.mark.parametrize("name", ["Empty.c3d", "badParameterOffset.c3d"])
+def test_unreadable_files_give_one_line_naming_the_file(data_dir, name):
+    with pytest.raises(C3DReadError) as err:
+        read_c3d(data_dir / "btk-odd" / name)
+    message = str(err.value)
+    assert name in message and "\n" not in message
+
+
+def test_missing_file_is_named(tmp_path):
+    with pytest.raises(C3DReadError, match="nothere.c3d: file not found"):
+        read_c3d(tmp_path / "nothere.c3d")
+
+
+def test_integer_and_float_encodings_agree(data_dir):
+    a = read_c3d(data_dir / "btk-odd" / "ADemo1_rewrite_c3d_pc_integer.c3d")
+    b = read_c3d(data_dir / "btk-odd" / "ADemo1_rewrite_c3d_pc_float.c3d")
+    assert a.labels == b.labels and a.rate_hz == b.rate_hz
+    both = ~(np.isnan(a.points_m) | np.isnan(b.points_m))
+    # integer storage quantises by POINT:SCALE: agreement to a fraction of a millimetre
+    assert np.nanmax(np.abs(a.points_m - b.points_m)[both]) < 1e-3
+
+
+def test_units_are_read_from_the_file(data_dir, root):
+    metres = read_c3d(data_dir / "ktk-tennis" / "kinematics_tennis_serve.c3d")
+    mm = read_c3d(root / "data/real/btk-pig/PiG_Motion-FlatFoot-Full.c3d")
+    assert metres.meta["units_in_file"] == "m" and mm.meta["units_in_file"] == "mm"
+    # both are people: every marker height within 0..2.5 m once converted
+    for d in (metres, mm):
+        z = d.points_m[..., 2]
+        assert 0.0 <= np.nanmedian(z) < 2.5
+    assert mm.rate_hz == 100.0 and mm.first_frame == 148
+
+
+def test_write_then_read_round_trip_keeps_gaps(tmp_path):
+    rng = np.random.default_rng(0)
+    pts = rng.normal(size=(50, 3, 3))
+    pts[10:15, 1] = np.nan
+    path = tmp_path / "t.c3d"
+    write_c3d(path, pts, ["A", "B", "C"], 100.0)
+    back = read_c3d(path)
+    assert back.labels == ["A", "B", "C"] and back.rate_hz == 100.0
+    np.testing.assert_allclose(back.points_m, pts, atol=1e-6)
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_axis_map_rotates_into_lab_frame(tmp_path):
+    pts = np.array([[[1.0, 2.0, 3.0]]]).repeat(4, axis=0)
+    write_c3d(tmp_path / "a.c3d", pts, ["A"], 100.0)
+    d = read_c3d(tmp_path / "a.c3d", {"x": "+y", "y": "-x", "z": "+z"})
+    np.testing.assert_allclose(d.points_m[0, 0], [2.0, -1.0, 3.0], atol=1e-6)
+    with pytest.raises(ValueError):
+        parse_axis_map({"x": "+x", "y": "+x", "z": "+z"})
+
+
+def test_gap_filling_on_the_tennis_pair(data_dir):
+    """Gaps cut into RSHO (10 gaps, up to 42 frames at 50 Hz) are filled by cubic spline and
+    compared gap by gap with the complete file, the ground truth."""
+    full = read_c3d(data_dir / "ktk-tennis" / "kinematics_tennis_serve.c3d")
+    holed = read_c3d(data_dir / "ktk-tennis" / "kinematics_tennis_serve_nan.c3d")
+    j = holed.index("RSHO")
+    truth = full.marker("RSHO")
+    valid = ~np.isnan(holed.points_m[:, j, 0])
+    np.testing.assert_array_equal(holed.points_m[valid, j], truth[valid])
+    filled, mask = fill_gaps(holed.points_m[:, [j]], max_gap_frames=50)
+    gaps = find_runs(~valid)
+    assert len(gaps) == 10
+    print("\nRSHO gap  frames  max error (mm)  RMS (mm)  marker path (mm)")
+    for a, b in gaps:
+        err_mm = 1000 * np.linalg.norm(filled[a:b, 0] - truth[a:b], axis=1)
+        path_mm = 1000 * np.linalg.norm(np.diff(truth[a - 1:b + 1], axis=0), axis=1).sum()
+        print(f"{a:9d} {b - a:7d} {err_mm.max():15.1f} {np.sqrt(np.mean(err_mm**2)):9.1f} {path_mm:17.1f}")
+        assert mask[a:b, 0].all()
+        # the spline's error is bounded by a fifth of the distance the marker travels in the gap
+        assert err_mm.max() < 0.2 * path_mm
+        if b - a <= 0.1 * holed.rate_hz:  # gaps within the default fill limit of 0.1 s
+            assert err_mm.max() < 10.0
+    short, _ = fill_gaps(holed.points_m[:, [j]], max_gap_frames=10)
+    long_gaps = [(a, b) for a, b in gaps if b - a > 10]
+    assert long_gaps and all(np.isnan(short[a:b, 0]).all() for a, b in long_gaps)

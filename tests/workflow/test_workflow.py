@@ -1,0 +1,85 @@
+"""The Snakemake workflow: lint, dry run, a small end-to-end run, and bad input."""
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+BIN = Path(sys.executable).parent
+ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
+def snakemake(cwd, *args, check=True):
+    result = subprocess.run([str(BIN / "snakemake"), *args], cwd=cwd, env=ENV,
+                            capture_output=True, text=True)
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout}\n{result.stderr}")
+    return result
+
+
+@pytest.fixture()
+def workdir(root, tmp_path):
+    """A copy of the workflow with the real Plug-in Gait example data."""
+    for part in ("Snakefile", "workflow", "config", "data/real"):
+        src, dst = root / part, tmp_path / part
+        if src.is_dir():
+            shutil.copytree(src, dst)
+        else:
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(src, dst)
+    return tmp_path
+
+
+def test_lint_is_clean(root):
+    result = snakemake(root, "--lint")
+    assert "Lints for" not in result.stdout + result.stderr
+
+
+def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
+    out = snakemake(workdir, "-n", "--configfile", "config/config.yaml").stdout
+    assert "process_participant" in out and "simulate_cohort" in out
+    assert re.search(r"^process_participant\s+10$", out, re.M), out
+
+
+def test_plugin_gait_example_end_to_end(workdir):
+    snakemake(workdir, "--cores", "2", "--configfile", "config/config.plugin_gait.yaml")
+    results = workdir / "results/plugin_gait/study1"
+    outcomes = pd.read_parquet(results / "trial_outcomes.parquet")
+    qc = pd.read_parquet(results / "qc.parquet")
+    assert set(outcomes["participant"]) == {"BTK01", "PYCGM01"}
+    assert set(outcomes["model"]) == {"WFM", "NAr", "HTP", "CoMp"}
+    assert outcomes["mos_ml_mean_m"].notna().all()
+    assert {"n_gaps_filled", "n_gaps_left", "cfg_cutoff_hz"} <= set(qc.columns)
+    assert (workdir / "results/plugin_gait/logs/study1/participants/BTK01.log").exists()
+    # a second run has nothing to do
+    assert "Nothing to be done" in snakemake(workdir, "-n", "--configfile",
+                                             "config/config.plugin_gait.yaml").stdout + \
+        snakemake(workdir, "-n", "--configfile", "config/config.plugin_gait.yaml").stderr
+
+
+def test_bad_sheet_rows_are_reported_together_before_any_job(workdir):
+    sheet = workdir / "data/real/trials.tsv"
+    sheet.write_text(sheet.read_text()
+                     + "BTK01\tgone\tbtk-pig/nope.c3d\tgait\t\t\ttrue\t\n"
+                     + "NOBODY\twalk2\tbtk-pig/PiG_Motion-FlatFoot-Full.c3d\tgait\t\t\ttrue\t\n")
+    result = snakemake(workdir, "--cores", "1", "--configfile", "config/config.plugin_gait.yaml",
+                       check=False)
+    text = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "row 6" in text and "nope.c3d" in text and "row 7" in text and "NOBODY" in text
+    assert not (workdir / "results").exists()
+
+
+def test_unreadable_trial_fails_cleanly_with_no_partial_output(workdir):
+    (workdir / "data/real/btk-pig/PiG_Motion-FlatFoot-Full.c3d").write_bytes(b"")
+    result = subprocess.run([sys.executable, "-m", "stabmargin", "process", "--config",
+                             "config/config.plugin_gait.yaml", "--participant", "BTK01",
+                             "--out-dir", "out"], cwd=workdir, env=ENV, capture_output=True, text=True)
+    assert result.returncode == 1
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "PiG_Motion-FlatFoot-Full.c3d" in lines[0]
+    assert not (workdir / "out").exists()

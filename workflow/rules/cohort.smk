@@ -1,0 +1,20 @@
+# The bundled simulated cohort, generated deterministically from the seed when configured.
+if config["dataset"]["simulated"]:
+
+    rule simulate_cohort:
+        output:
+            participants=config["dataset"]["participants"],
+            trials=config["dataset"]["trials"],
+        conda:
+            "../envs/stabmargin.yaml"
+        log:
+            f"{LOGS}/simulate_cohort.log",
+        params:
+            out_dir=lambda wc, output: Path(output.trials).parent,
+            seed=config["cohort"]["seed"],
+            n=config["cohort"]["n_participants"],
+            parameters=config["cohort"]["parameters"],
+        threads: 2
+        shell:
+            "python -m stabmargin cohort generate --out-dir {params.out_dir} --seed {params.seed} "
+            "--participants {params.n} --parameters {params.parameters} --jobs {threads} > {log} 2>&1"

@@ -1,0 +1,35 @@
+# Shared set-up: schema validation (defaults filled), participants, sheets checked before any job.
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(workflow.basedir) / "src"))
+
+from stabmargin.config import config_hash, participant_ids, validate_config
+from stabmargin.sheets import load_sheets
+
+config.update(validate_config(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml"))
+
+RESULTS = config["results_dir"]
+REPORTS = config["reports_dir"]
+LOGS = f"{RESULTS}/logs"
+PARTICIPANTS = participant_ids(config)
+CONFIG_HASH = config_hash(config)
+
+# User data: every bad row of either sheet is reported at once, before any job runs.
+# (A simulated cohort's sheets are written by the first rule and checked by each job.)
+if not config["dataset"]["simulated"]:
+    load_sheets(config["dataset"]["participants"], config["dataset"]["trials"], config["dataset"]["root"])
+
+
+wildcard_constraints:
+    participant="|".join(PARTICIPANTS),
+
+
+def sheets():
+    return [config["dataset"]["participants"], config["dataset"]["trials"]]
+
+
+def final_outputs():
+    return [
+        f"{RESULTS}/study1/trial_outcomes.parquet",
+    ]

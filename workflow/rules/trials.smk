@@ -1,0 +1,54 @@
+# Study 1's per-trial chain, batched per participant so Snakemake's per-job overhead stays small.
+
+
+rule resolved_config:
+    output:
+        f"{RESULTS}/config.resolved.yaml",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/resolved_config.log",
+    params:
+        cfg=config,
+    script:
+        "../scripts/write_config.py"
+
+
+rule process_participant:
+    input:
+        sheets(),
+        cfg=rules.resolved_config.output[0],
+    output:
+        multiext(f"{RESULTS}/study1/participants/{{participant}}/", "timeseries.parquet",
+                 "outcomes.parquet", "qc.parquet", "gaps.parquet", "quiet.parquet"),
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/study1/participants/{{participant}}.log",
+    params:
+        out_dir=lambda wc, output: Path(output[0]).parent,
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    group:
+        "trials"
+    shell:
+        "python -m stabmargin process --config {input.cfg} --participant {wildcards.participant} "
+        "--out-dir {params.out_dir} > {log} 2>&1"
+
+
+rule aggregate_study1:
+    input:
+        expand(f"{RESULTS}/study1/participants/{{participant}}/outcomes.parquet", participant=PARTICIPANTS),
+    output:
+        multiext(f"{RESULTS}/study1/", "trial_outcomes.parquet", "qc.parquet", "gaps.parquet",
+                 "quiet_com.parquet"),
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/study1/aggregate.log",
+    params:
+        dirs=lambda wc, input: [str(Path(p).parent) for p in input],
+        out_dir=lambda wc, output: Path(output[0]).parent,
+    shell:
+        "python -m stabmargin aggregate --out-dir {params.out_dir} {params.dirs} > {log} 2>&1"

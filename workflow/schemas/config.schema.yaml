@@ -1,0 +1,117 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: stabmargin workflow configuration
+description: Every key of config/config.yaml, with its meaning and default.
+type: object
+additionalProperties: false
+properties:
+  dataset:
+    description: Where the trials come from.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      simulated:
+        description: Generate the bundled simulated cohort into `root` before processing it.
+        type: boolean
+        default: true
+      root:
+        description: Folder the trial sheet's file paths are relative to.
+        type: string
+        default: data/cohort
+      participants:
+        description: Participant sheet (TSV; participant, sex, age_y, height_m, mass_kg, optional trochanteric_height_m, notes).
+        type: string
+        default: data/cohort/participants.tsv
+      trials:
+        description: Trial sheet (TSV; participant, trial, file, condition, direction, magnitude, include, reason).
+        type: string
+        default: data/cohort/trials.tsv
+      participant_ids:
+        description: Participant ids to process; empty = every participant of the sheet (for a simulated cohort, P01..Pnn from cohort.n_participants).
+        type: array
+        items: {type: string}
+        default: []
+  cohort:
+    description: The simulated cohort (used when dataset.simulated is true).
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      seed: {description: Seed of the generator; the same seed gives byte-identical files., type: integer, default: 2018}
+      n_participants: {description: Number of simulated participants., type: integer, minimum: 1, default: 10}
+      parameters: {description: Generator parameter file (YAML)., type: string, default: config/cohort.yaml}
+  markerset:
+    description: Marker set YAML mapping landmarks to the files' marker labels.
+    type: string
+    default: config/markersets/thesis.yaml
+  segment_model:
+    description: Segment model YAML (segments and model variants).
+    type: string
+    default: config/segment_models/winter_variants.yaml
+  axis_map:
+    description: Lab axis (x forward, y left, z up) -> signed axis of the files, e.g. {x "+y", y "-x", z "+z"}.
+    type: object
+    default: {x: "+x", y: "+y", z: "+z"}
+    additionalProperties: false
+    properties:
+      x: {type: string, pattern: "^[+-]?[xyz]$", default: "+x"}
+      y: {type: string, pattern: "^[+-]?[xyz]$", default: "+y"}
+      z: {type: string, pattern: "^[+-]?[xyz]$", default: "+z"}
+  preprocessing:
+    description: Gap filling and low-pass filtering of the markers.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      max_gap_s: {description: Longest gap filled by cubic spline interpolation (s); longer gaps stay missing and are reported., type: number, minimum: 0, default: 0.1}
+      cutoff_hz: {description: Cut-off of the zero-lag Butterworth low-pass (Hz)., type: number, exclusiveMinimum: 0, default: 6.0}
+      filter_order: {description: Total order of the zero-lag filter (a design of half this order run forward and backward)., type: integer, minimum: 2, multipleOf: 2, default: 4}
+      correct_double_pass: {description: Apply Winter's cut-off correction for the double pass (false = thesis/Visual3D behaviour)., type: boolean, default: false}
+  stability:
+    description: xCoM, MoS and perturbation events.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      gravity_m_s2: {description: Gravitational acceleration (m/s²)., type: number, default: 9.81}
+      leg_factor_ap: {description: "Pendulum length ℓ as a multiple of trochanteric height, anteroposterior.", type: number, default: 1.24}
+      leg_factor_ml: {description: "Pendulum length ℓ as a multiple of trochanteric height, mediolateral.", type: number, default: 1.34}
+      onset_threshold_m_s: {description: Platform speed that marks a perturbation (m/s)., type: number, exclusiveMinimum: 0, default: 0.02}
+      onset_baseline_fraction: {description: The onset is traced back to where the speed falls below this fraction of the threshold., type: number, minimum: 0, maximum: 1, default: 0.1}
+      window_s: {description: Analysis window from onset (s)., type: number, exclusiveMinimum: 0, default: 2.0}
+      mos_peak_definitions:
+        description: "MoS_peak definitions to report: xcom_extreme (xCoM's largest displacement opposite to the platform motion; the default and first) and peak_platform_velocity (MoS at peak platform velocity)."
+        type: array
+        items: {enum: [xcom_extreme, peak_platform_velocity]}
+        minItems: 1
+        default: [xcom_extreme, peak_platform_velocity]
+      step_threshold_m: {description: A foot that ends the window this far (m) from where it started relative to the platform marks a step., type: number, default: 0.05}
+  statistics:
+    description: Study 1 statistics.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      alpha: {description: Significance level., type: number, default: 0.05}
+      sphericity_correction: {description: "Greenhouse–Geisser policy: auto (when Mauchly's p < alpha), always, never.", enum: [auto, always, never], default: auto}
+      mos_peak_definition: {description: MoS_peak definition the statistics use., enum: [xcom_extreme, peak_platform_velocity], default: xcom_extreme}
+      exclusions:
+        description: Manual exclusions, each {participant, trial, reason}.
+        type: array
+        default: []
+        items:
+          type: object
+          required: [participant, trial, reason]
+          properties:
+            participant: {type: string}
+            trial: {type: string}
+            reason: {type: string}
+  fsr:
+    description: Feasible stability regions by direct collocation.
+    type: object
+    default: {}
+    properties:
+      enabled: {description: Compute the FSR stages., type: boolean, default: true}
+      model: {description: Optimal-control model parameter file (YAML)., type: string, default: config/ocp_model.yaml}
+  results_dir: {description: Folder of derived files (git-ignored)., type: string, default: results}
+  reports_dir: {description: Folder of the HTML reports and recordings., type: string, default: reports}
