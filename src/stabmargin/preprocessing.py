@@ -101,13 +101,16 @@ def lowpass(data: np.ndarray, cutoff_hz: float, rate_hz: float, order: int = 4,
     flat = data.reshape(data.shape[0], -1)
     out = np.full_like(flat, np.nan, dtype=float)
     valid = ~np.isnan(flat)
-    if valid.all():
-        out[:] = signal.filtfilt(b, a, flat, axis=0, padlen=min(padlen, flat.shape[0] - 1))
-    else:
-        for col in range(flat.shape[1]):
-            for start, stop in find_runs(valid[:, col]):
-                if stop - start > padlen:
-                    out[start:stop, col] = signal.filtfilt(b, a, flat[start:stop, col], padlen=padlen)
+    # Columns with the same runs of valid samples (x, y, z of a marker; unbroken markers) are
+    # filtered together: one filtfilt call per distinct run, not per column.
+    groups: dict[tuple, list[int]] = {}
+    for col in range(flat.shape[1]):
+        groups.setdefault(tuple(find_runs(valid[:, col])), []).append(col)
+    for runs, cols in groups.items():
+        for start, stop in runs:
+            if stop - start > padlen:
+                out[start:stop, cols] = signal.filtfilt(b, a, flat[start:stop, cols], axis=0,
+                                                        padlen=padlen)
     filtered = out.reshape(data.shape)
     dropped = (np.isnan(filtered) & ~np.isnan(data))
     if data.ndim == 3:
