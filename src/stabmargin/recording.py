@@ -1,0 +1,234 @@
+"""Rerun recordings (.rrd) of trials and FSR solutions — shared machinery.
+
+Public entry points:
+
+- :func:`stabmargin.recording_trial.write_trial_recording` (re-exported here),
+- :func:`stabmargin.recording_fsr.write_fsr_recording` (re-exported here),
+- :func:`verify_rrd`, :func:`bos_convex_hull`.
+
+All time-varying data go through ``rr.send_columns`` (one call per entity for the
+whole trial); ``rr.log`` is used only for static data (labels, colours, curves).
+Missing samples (NaN) become *empty* rows, not omitted rows: an omitted row would
+let the viewer's latest-at query keep showing the last valid position, and a
+zero would draw the marker at the lab origin.
+
+Opening a file: ``rerun file.rrd`` (desktop viewer) or
+``rerun --web-viewer file.rrd`` (browser).
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+
+# One palette for all per-model items, so that a model keeps its colour across
+# the 3D view and the MoS plots (RGB, 0-255).
+PALETTE = [(230, 25, 75), (60, 180, 75), (0, 130, 200), (245, 130, 48),
+           (145, 30, 180), (70, 240, 240), (240, 50, 230), (128, 128, 0)]
+
+
+def model_color(i: int) -> tuple[int, int, int]:
+    """Colour of the ``i``-th model (cycles through :data:`PALETTE`)."""
+    return PALETTE[i % len(PALETTE)]
+
+
+def rerun_executable() -> Path:
+    """The ``rerun`` CLI installed next to the running interpreter."""
+    exe = Path(sys.executable).with_name("rerun.exe" if sys.platform == "win32" else "rerun")
+    if not exe.exists():
+        raise FileNotFoundError(f"rerun CLI not found next to {sys.executable}")
+    return exe
+
+
+def verify_rrd(path: str | Path) -> None:
+    """Check that a .rrd file loads in this Rerun version (``rerun rrd verify``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The .rrd file.
+
+    Raises
+    ------
+    RuntimeError
+        If the verifier exits non-zero; the message holds its stdout and stderr.
+    """
+    proc = subprocess.run([str(rerun_executable()), "rrd", "verify", str(path)],
+                          capture_output=True, text=True, timeout=120)
+    if proc.returncode != 0:
+        raise RuntimeError(f"rerun rrd verify failed for {path} (exit {proc.returncode}):\n"
+                           f"{proc.stdout}\n{proc.stderr}")
+
+
+@contextmanager
+def atomic_recording(path: str | Path, *, application_id: str, blueprint,
+                     recording_id: str | None = None, name: str | None = None
+                     ) -> Iterator[rr.RecordingStream]:
+    """Yield a recording stream saving to ``<path>.part``, renamed to ``path`` on success.
+
+    On any exception the partial file is removed and the exception re-raised, so a
+    pipeline never sees a truncated .rrd under the final name.
+
+    Parameters
+    ----------
+    path : str or Path
+        Final file name; must end in ``.rrd``.
+    application_id : str
+        Rerun application id. Trials and FSR files use different ids because the
+        viewer remembers one active blueprint per application id.
+    blueprint : rerun.blueprint.Blueprint
+        Default layout stored in the file.
+    recording_id : str, optional
+        Stable id (e.g. the trial id); a random UUID if None.
+    name : str, optional
+        Recording name shown in the viewer; defaults to the file stem.
+    """
+    path = Path(path)
+    if path.suffix != ".rrd":
+        raise ValueError(f"recording path must end in .rrd: {path}")
+    part = path.with_suffix(".rrd.part")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    rec = rr.RecordingStream(application_id, recording_id=recording_id or str(uuid.uuid4()))
+    try:
+        rec.save(part, default_blueprint=blueprint)
+        rec.send_recording_name(name or path.stem)
+        yield rec
+        rec.flush()
+        rec.disconnect()  # writes the footer and closes the file before the rename
+        part.replace(path)
+    except BaseException:
+        rec.disconnect()
+        part.unlink(missing_ok=True)
+        raise
+
+
+def time_columns(frames: np.ndarray | None, time_s: np.ndarray,
+                 mask: np.ndarray | None = None) -> list[rr.TimeColumn]:
+    """Index columns: ``frame`` (sequence, if given) and ``time_s`` (duration, seconds)."""
+    sel = slice(None) if mask is None else mask
+    cols = [rr.TimeColumn("time_s", duration=np.asarray(time_s, float)[sel])]
+    if frames is not None:
+        cols.insert(0, rr.TimeColumn("frame", sequence=np.asarray(frames, np.int64)[sel]))
+    return cols
+
+
+def valid_rows(a: np.ndarray) -> np.ndarray:
+    """True where a row (all trailing axes) is free of NaN; shape ``a.shape[:1]``."""
+    return ~np.isnan(a.reshape(a.shape[0], -1)).any(axis=1)
+
+
+def send_points(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn],
+                xyz: np.ndarray) -> None:
+    """Send one moving point, shape (n, 3); NaN frames become empty rows (nothing drawn)."""
+    ok = valid_rows(xyz)
+    cols = rr.Points3D.columns(positions=xyz[ok]).partition(ok.astype(np.int32))
+    rr.send_columns(entity, indexes=index, columns=cols, recording=rec, strict=True)
+
+
+def send_strips(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn],
+                strips: list[np.ndarray | None]) -> None:
+    """Send one line strip per frame (each (k, 3), or None for nothing drawn)."""
+    present = [s for s in strips if s is not None]
+    lengths = np.array([s is not None for s in strips], np.int32)
+    cols = rr.LineStrips3D.columns(strips=present).partition(lengths)
+    rr.send_columns(entity, indexes=index, columns=cols, recording=rec, strict=True)
+
+
+def send_segment(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn],
+                 a: np.ndarray, b: np.ndarray) -> None:
+    """Send a moving straight segment from ``a`` to ``b`` (each (n, 3)); NaN ends hide it."""
+    ab = np.stack([a, b], axis=1)
+    ok = valid_rows(ab)
+    cols = rr.LineStrips3D.columns(strips=ab[ok]).partition(ok.astype(np.int32))
+    rr.send_columns(entity, indexes=index, columns=cols, recording=rec, strict=True)
+
+
+def send_scalars(rec: rr.RecordingStream, entity: str, frames: np.ndarray | None,
+                 time_s: np.ndarray, values: np.ndarray) -> None:
+    """Send a scalar series; NaN samples are dropped (the plot bridges the gap)."""
+    values = np.asarray(values, float)
+    ok = np.isfinite(values)
+    rr.send_columns(entity, indexes=time_columns(frames, time_s, ok),
+                    columns=rr.Scalars.columns(scalars=values[ok]), recording=rec, strict=True)
+
+
+def split_on_nan(xyz: np.ndarray) -> list[np.ndarray]:
+    """Split a polyline (m, 3) at NaN rows into runs of at least two vertices."""
+    ok = valid_rows(xyz)
+    edges = np.flatnonzero(np.diff(np.r_[0, ok.astype(np.int8), 0]))
+    return [xyz[s:e] for s, e in zip(edges[::2], edges[1::2]) if e - s >= 2]
+
+
+def _hull_2d(xy: np.ndarray) -> np.ndarray:
+    """Indices of the convex hull of points (p, 2), counter-clockwise (monotone chain)."""
+    order = np.lexsort((xy[:, 1], xy[:, 0]))
+
+    def half(idx):
+        out: list[int] = []
+        for i in idx:
+            while len(out) >= 2:
+                o, a = xy[out[-2]], xy[out[-1]]
+                if (a[0] - o[0]) * (xy[i, 1] - o[1]) - (a[1] - o[1]) * (xy[i, 0] - o[0]) > 0:
+                    break
+                out.pop()
+            out.append(int(i))
+        return out
+
+    lower, upper = half(order), half(order[::-1])
+    return np.array(lower[:-1] + upper[:-1], dtype=int)
+
+
+def bos_convex_hull(points_m: np.ndarray) -> np.ndarray:
+    """Base of support per frame: horizontal convex hull of the given (foot) points.
+
+    Parameters
+    ----------
+    points_m : ndarray, shape (n_frames, p, 3)
+        Foot marker positions, metres; NaN rows are ignored.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, p, 3)
+        Hull vertices counter-clockwise seen from above (x-y plane), in their
+        measured 3D positions, padded with NaN rows. Frames with fewer than three
+        valid points are all NaN.
+    """
+    points_m = np.asarray(points_m, float)
+    out = np.full_like(points_m, np.nan)
+    for f, frame in enumerate(points_m):  # per frame: p is small, n is the long axis
+        pts = frame[valid_rows(frame)]
+        if len(pts) >= 3:
+            hull = pts[_hull_2d(pts[:, :2])]
+            out[f, :len(hull)] = hull
+    return out
+
+
+def closed_polygons(poly_m: np.ndarray) -> list[np.ndarray | None]:
+    """Per frame, the valid vertices of (n, k, 3) closed back onto the first (None if < 3)."""
+    strips: list[np.ndarray | None] = []
+    for frame in poly_m:
+        v = frame[valid_rows(frame)]
+        strips.append(np.vstack([v, v[:1]]) if len(v) >= 3 else None)
+    return strips
+
+
+_REEXPORTS = {"write_trial_recording": "recording_trial", "write_fsr_recording": "recording_fsr",
+              "SIX_BODY_LINKS": "recording_fsr"}
+
+
+def __getattr__(name: str):
+    # Lazy re-exports: the writer modules import the helpers above, so importing
+    # them eagerly here would be circular whichever module is imported first.
+    if name in _REEXPORTS:
+        import importlib
+        return getattr(importlib.import_module(f".{_REEXPORTS[name]}", __package__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["verify_rrd", "bos_convex_hull", "atomic_recording", *_REEXPORTS]

@@ -1,0 +1,217 @@
+"""Tests of the Rerun recordings: files verify, hold the expected entities, keep NaN out."""
+from collections import defaultdict
+
+import numpy as np
+import pytest
+from rerun.chunk import RrdReader
+
+from stabmargin import recording, recording_trial
+from stabmargin.recording import (SIX_BODY_LINKS, bos_convex_hull, verify_rrd,
+                                  write_fsr_recording, write_trial_recording)
+
+N, RATE, FIRST = 120, 100.0, 7
+LABELS = ["LHEE", "LTOE", "RHEE", "RTOE", "HEAD"]
+GAP = slice(40, 52)  # frames where LHEE is missing
+
+
+def circle_markers():
+    """Five markers on horizontal circles of different radius, height and phase; LHEE has a gap."""
+    t = np.arange(N) / RATE
+    r = np.array([0.10, 0.20, 0.15, 0.25, 0.05])
+    z = np.array([0.05, 0.04, 0.05, 0.04, 1.70])
+    phase = 2 * np.pi * t[:, None] + np.arange(5)[None, :] * 1.3
+    m = np.stack([r * np.cos(phase), r * np.sin(phase), np.broadcast_to(z, phase.shape)], axis=-1)
+    m[GAP, 0] = np.nan
+    return m
+
+
+def trial_kwargs():
+    m = circle_markers()
+    com = m[:, 4] - [0, 0, 0.8]
+    mos = 0.05 + 0.01 * np.sin(np.arange(N) / 10)
+    mos[10:15] = np.nan
+    corners = np.array([[0.5, 0.4, 0], [-0.5, -0.4, 0], [0.5, -0.4, 0], [-0.5, 0.4, 0]])  # scrambled
+    return dict(rate_hz=RATE, first_frame=FIRST, marker_labels=LABELS, markers_m=m,
+                sticks={"trunk": (com, m[:, 4])},
+                coms_m={"WFM": com, "HTP": com + 0.01}, xcom_m={"WFM": com + 0.02, "HTP": com},
+                bos_outline_m=lambda mk: bos_convex_hull(mk[:, :4]),
+                platform_m=np.broadcast_to(corners, (N, 4, 3)).copy(),
+                mos_m={"WFM": mos, "HTP": mos + 0.01}, recording_id="trial-1")
+
+
+def fsr_kwargs():
+    t = np.linspace(0, 1, 50)
+    sway = 0.05 * np.sin(2 * np.pi * t)
+    pts = {"platform": np.zeros((50, 2)), "right_ankle": np.c_[-0.1 + 0 * t, 0.08 + 0 * t],
+           "right_hip": np.c_[-0.1 + sway, 0.9 + 0 * t], "left_hip": np.c_[0.1 + sway, 0.9 + 0 * t],
+           "left_ankle": np.c_[0.1 + 0 * t, 0.08 + 0 * t], "left_foot_sole": np.c_[0.1 + 0 * t, 0 * t],
+           "trunk_top": np.c_[sway, 1.5 + 0 * t]}
+    vel = np.gradient(sway, t)
+    bx = np.r_[np.linspace(-0.2, 0.2, 20), np.nan, np.linspace(-0.2, 0.2, 20)]
+    bv = np.r_[np.full(20, 0.5), np.nan, np.full(20, -0.5)]
+    return dict(time_s=t, body_points_m=pts, com_m=np.c_[sway, 0.9 + 0 * t], cop_m=sway * 0.5,
+                joint_torques_nm={"right_ankle": 10 * sway, "left_hip": -5 * sway},
+                phase_path=(sway, vel), fsr_boundary=(bx, bv), label="S01 quiet FSR")
+
+
+def read_rows(path):
+    """{entity: {column: [values...]}} of the temporal rows of the file's recording store."""
+    rows = defaultdict(lambda: defaultdict(list))
+    for chunk in RrdReader(path).stream().to_chunks():
+        if chunk.is_static:
+            continue
+        for col, values in chunk.to_record_batch().to_pydict().items():
+            rows[chunk.entity_path][col].extend(values)
+    return rows
+
+
+def static_entities(path):
+    return {c.entity_path for c in RrdReader(path).stream().to_chunks() if c.is_static}
+
+
+@pytest.fixture(scope="module")
+def trial_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rec") / "trial.rrd"
+    assert write_trial_recording(path, **trial_kwargs()) == path
+    return path
+
+
+@pytest.fixture(scope="module")
+def fsr_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rec") / "fsr.rrd"
+    write_fsr_recording(path, **fsr_kwargs())
+    return path
+
+
+def test_trial_file_verifies_and_has_entities_and_blueprint(trial_file):
+    verify_rrd(trial_file)
+    assert not trial_file.with_suffix(".rrd.part").exists()
+    rows = read_rows(trial_file)
+    expected = {*(f"/world/markers/{m}" for m in LABELS), "/world/sticks/trunk", "/world/bos",
+                "/world/platform", "/world/com/WFM", "/world/com/HTP", "/world/xcom/WFM",
+                "/mos/WFM", "/mos/HTP"}
+    assert expected <= set(rows)
+    assert "/world/markers/LHEE" in static_entities(trial_file)  # the label, logged once
+    reader = RrdReader(trial_file)
+    assert [r.recording_id for r in reader.recordings()] == ["trial-1"]
+    assert len(reader.blueprints()) == 1
+
+
+def test_trial_timelines_are_c3d_frames_and_seconds(trial_file):
+    rows = read_rows(trial_file)["/world/markers/HEAD"]
+    assert rows["frame"] == list(range(FIRST, FIRST + N))
+    seconds = [d.total_seconds() for d in rows["time_s"]]
+    np.testing.assert_allclose(seconds, np.arange(N) / RATE, atol=1e-6)
+
+
+def test_missing_marker_samples_are_empty_not_zero(trial_file):
+    rows = read_rows(trial_file)["/world/markers/LHEE"]
+    by_frame = dict(zip(rows["frame"], rows["Points3D:positions"]))
+    truth = circle_markers()[:, 0]
+    assert len(by_frame) == N  # a row for every frame: missing ones must clear the point
+    for i in range(N):
+        got = by_frame[FIRST + i]
+        if np.isnan(truth[i]).any():
+            assert got == []
+        else:
+            np.testing.assert_allclose(got[0], truth[i], atol=1e-6)
+
+
+def test_mos_nan_samples_are_dropped(trial_file):
+    rows = read_rows(trial_file)["/mos/WFM"]
+    mos = trial_kwargs()["mos_m"]["WFM"]
+    keep = np.flatnonzero(np.isfinite(mos))
+    assert rows["frame"] == list(FIRST + keep)
+    np.testing.assert_allclose([v[0] for v in rows["Scalars:scalars"]], mos[keep])
+
+
+def test_bos_is_closed_hull_and_platform_a_rectangle(trial_file):
+    rows = read_rows(trial_file)
+    bos = np.array(rows["/world/bos"]["LineStrips3D:strips"][0][0])
+    assert np.allclose(bos[0], bos[-1]) and len(bos) >= 4
+    rect = np.array(rows["/world/platform"]["LineStrips3D:strips"][0][0])
+    sides = np.linalg.norm(np.diff(rect, axis=0), axis=1)
+    np.testing.assert_allclose(sorted(sides), [0.8, 0.8, 1.0, 1.0])  # no diagonal
+
+
+def test_xcom_drawn_in_bos_plane(trial_file):
+    rows = read_rows(trial_file)
+    xcom = np.array([p[0] for p in rows["/world/xcom/WFM"]["Points3D:positions"]])
+    bos = np.array(rows["/world/bos"]["LineStrips3D:strips"][0][0])
+    assert xcom[0, 2] == pytest.approx(bos[:-1, 2].mean(), abs=1e-6)
+
+
+def test_fsr_file_verifies_and_has_entities(fsr_file):
+    verify_rrd(fsr_file)
+    rows = read_rows(fsr_file)
+    links = {f"/model/links/{a}-{b}" for a, b in SIX_BODY_LINKS}
+    expected = links | {"/model/com", "/model/cop", "/model/points/trunk_top",
+                        "/torques/right_ankle", "/torques/left_hip", "/phase/plane/state",
+                        "/phase/series/position", "/phase/series/velocity"}
+    assert expected <= set(rows)
+    assert {"/phase/plane/fsr_boundary", "/phase/plane/path"} <= static_entities(fsr_file)
+    state = np.array([p[0] for p in rows["/phase/plane/state"]["Points3D:positions"]])
+    assert np.allclose(state[:, 0], 0.0)  # frontal plane drawn at x = 0
+
+
+def test_fsr_boundary_split_at_nan(fsr_file):
+    for chunk in RrdReader(fsr_file).stream().to_chunks():
+        if chunk.entity_path == "/phase/plane/fsr_boundary":
+            strips = chunk.to_record_batch().to_pydict()["LineStrips3D:strips"][0]
+            assert [len(s) for s in strips] == [20, 20]
+            assert not np.isnan(np.array(strips[0] + strips[1])).any()
+            return
+    pytest.fail("no FSR boundary in file")
+
+
+def test_failure_mid_write_leaves_no_file_and_keeps_old(tmp_path, monkeypatch):
+    path = tmp_path / "trial.rrd"
+    path.write_bytes(b"previous good file")
+
+    def boom(*args, **kwargs):
+        assert path.with_suffix(".rrd.part").stat().st_size > 0  # really mid-write
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(recording_trial, "send_scalars", boom)  # after markers were written
+    with pytest.raises(RuntimeError, match="disk full"):
+        write_trial_recording(path, **trial_kwargs())
+    assert path.read_bytes() == b"previous good file"
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_bad_shape_raises_before_writing(tmp_path):
+    kw = trial_kwargs()
+    kw["mos_m"] = {"WFM": np.zeros(N - 1)}
+    with pytest.raises(ValueError, match="mos_m"):
+        write_trial_recording(tmp_path / "t.rrd", **kw)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unknown_link_raises(tmp_path):
+    with pytest.raises(ValueError, match="trunk_top"):
+        write_fsr_recording(tmp_path / "f.rrd", **{**fsr_kwargs(), "body_points_m": {
+            k: v for k, v in fsr_kwargs()["body_points_m"].items() if k != "trunk_top"}})
+
+
+def test_verify_rrd_rejects_garbage(tmp_path):
+    bad = tmp_path / "bad.rrd"
+    bad.write_bytes(b"not an rrd file at all")
+    with pytest.raises(RuntimeError, match="verify failed"):
+        verify_rrd(bad)
+
+
+def test_convex_hull_ignores_interior_and_nan():
+    square = np.array([[0, 0, 0.1], [1, 0, 0.1], [1, 1, 0.1], [0, 1, 0.1],
+                       [0.5, 0.5, 0.1], [np.nan] * 3], float)[None]
+    hull = bos_convex_hull(square)[0]
+    v = hull[~np.isnan(hull).any(axis=1)]
+    assert len(v) == 4 and {tuple(p[:2]) for p in v} == {(0, 0), (1, 0), (1, 1), (0, 1)}
+    area = 0.5 * np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
+    assert area == pytest.approx(1.0)  # counter-clockwise, positive
+    assert np.isnan(bos_convex_hull(square[:, :2])).all()  # < 3 points: no BoS
+
+
+def test_reexports_resolve():
+    assert recording.write_trial_recording is recording_trial.write_trial_recording
+    with pytest.raises(AttributeError):
+        recording.no_such_name
