@@ -50,13 +50,10 @@ def _platform_outline(corners: np.ndarray) -> list[np.ndarray | None]:
 
 
 def _blueprint(models: Sequence[str]) -> rrb.Blueprint:
+    view3d = rrb.Spatial3DView(origin="world", name="Trial (lab frame, m)")
     plots = [rrb.TimeSeriesView(origin=f"mos/{_esc(m)}", name=f"MoS {m} (m)") for m in models]
-    right = rrb.Vertical(*plots) if plots else rrb.TextDocumentView(origin="/", name="no MoS")
-    return rrb.Blueprint(
-        rrb.Horizontal(rrb.Spatial3DView(origin="world", name="Trial (lab frame, m)"), right,
-                       column_shares=[3, 2]),
-        rrb.TimePanel(timeline="time_s"),
-    )
+    layout = rrb.Horizontal(view3d, rrb.Vertical(*plots), column_shares=[3, 2]) if plots else view3d
+    return rrb.Blueprint(layout, rrb.TimePanel(timeline="time_s"))
 
 
 def _log_world(rec, index, marker_labels, markers_m, sticks) -> None:

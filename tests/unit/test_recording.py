@@ -3,6 +3,7 @@ from collections import defaultdict
 
 import numpy as np
 import pytest
+import rerun as rr
 from rerun.chunk import RrdReader
 
 from stabmargin import recording, recording_trial
@@ -10,7 +11,7 @@ from stabmargin.recording import (SIX_BODY_LINKS, bos_convex_hull, verify_rrd,
                                   write_fsr_recording, write_trial_recording)
 
 N, RATE, FIRST = 120, 100.0, 7
-LABELS = ["LHEE", "LTOE", "RHEE", "RTOE", "HEAD"]
+LABELS = ["LHEE", "LTOE", "RHEE", "RTOE", "HEAD top"]  # a space needs escaping
 GAP = slice(40, 52)  # frames where LHEE is missing
 
 
@@ -65,6 +66,18 @@ def read_rows(path):
     return rows
 
 
+def blueprint_views(path):
+    """{(view class, origin)} of the blueprint stored in the file."""
+    reader = RrdReader(path)
+    (store,) = reader.blueprints()
+    views = set()
+    for chunk in reader.stream(store=store).to_chunks():
+        d = chunk.to_record_batch().to_pydict()
+        if "ViewBlueprint:class_identifier" in d:
+            views.add((d["ViewBlueprint:class_identifier"][0][0], d["ViewBlueprint:space_origin"][0][0]))
+    return views
+
+
 def static_entities(path):
     return {c.entity_path for c in RrdReader(path).stream().to_chunks() if c.is_static}
 
@@ -87,18 +100,18 @@ def test_trial_file_verifies_and_has_entities_and_blueprint(trial_file):
     verify_rrd(trial_file)
     assert not trial_file.with_suffix(".rrd.part").exists()
     rows = read_rows(trial_file)
-    expected = {*(f"/world/markers/{m}" for m in LABELS), "/world/sticks/trunk", "/world/bos",
+    expected = {*(f"/world/markers/{rr.escape_entity_path_part(m)}" for m in LABELS), "/world/sticks/trunk", "/world/bos",
                 "/world/platform", "/world/com/WFM", "/world/com/HTP", "/world/xcom/WFM",
                 "/mos/WFM", "/mos/HTP"}
     assert expected <= set(rows)
     assert "/world/markers/LHEE" in static_entities(trial_file)  # the label, logged once
-    reader = RrdReader(trial_file)
-    assert [r.recording_id for r in reader.recordings()] == ["trial-1"]
-    assert len(reader.blueprints()) == 1
+    assert [r.recording_id for r in RrdReader(trial_file).recordings()] == ["trial-1"]
+    assert blueprint_views(trial_file) == {("3D", "world"), ("TimeSeries", "mos/WFM"),
+                                           ("TimeSeries", "mos/HTP")}
 
 
 def test_trial_timelines_are_c3d_frames_and_seconds(trial_file):
-    rows = read_rows(trial_file)["/world/markers/HEAD"]
+    rows = read_rows(trial_file)[r"/world/markers/HEAD\ top"]
     assert rows["frame"] == list(range(FIRST, FIRST + N))
     seconds = [d.total_seconds() for d in rows["time_s"]]
     np.testing.assert_allclose(seconds, np.arange(N) / RATE, atol=1e-6)
@@ -150,6 +163,8 @@ def test_fsr_file_verifies_and_has_entities(fsr_file):
                         "/phase/series/position", "/phase/series/velocity"}
     assert expected <= set(rows)
     assert {"/phase/plane/fsr_boundary", "/phase/plane/path"} <= static_entities(fsr_file)
+    assert blueprint_views(fsr_file) == {("3D", "model"), ("3D", "phase/plane"),
+                                         ("TimeSeries", "torques"), ("TimeSeries", "phase/series")}
     state = np.array([p[0] for p in rows["/phase/plane/state"]["Points3D:positions"]])
     assert np.allclose(state[:, 0], 0.0)  # frontal plane drawn at x = 0
 
@@ -215,3 +230,12 @@ def test_reexports_resolve():
     assert recording.write_trial_recording is recording_trial.write_trial_recording
     with pytest.raises(AttributeError):
         recording.no_such_name
+
+
+def test_optional_parts_may_be_absent(tmp_path):
+    kw = {**trial_kwargs(), "platform_m": None, "mos_m": {}, "sticks": {}, "xcom_m": {}}
+    path = write_trial_recording(tmp_path / "bare.rrd", **kw)
+    verify_rrd(path)
+    entities = set(read_rows(path))
+    assert "/world/platform" not in entities and not any(e.startswith("/mos") for e in entities)
+    assert blueprint_views(path) == {("3D", "world")}
