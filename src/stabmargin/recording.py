@@ -119,13 +119,13 @@ def time_columns(frames: np.ndarray | None, time_s: np.ndarray,
 
 
 def valid_rows(a: np.ndarray) -> np.ndarray:
-    """True where a row (all trailing axes) is free of NaN; shape ``a.shape[:1]``."""
-    return ~np.isnan(a.reshape(a.shape[0], -1)).any(axis=1)
+    """True where a row (all trailing axes) is finite (no NaN, no inf); shape ``a.shape[:1]``."""
+    return np.isfinite(a.reshape(a.shape[0], -1)).all(axis=1)
 
 
 def send_points(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn],
                 xyz: np.ndarray) -> None:
-    """Send one moving point, shape (n, 3); NaN frames become empty rows (nothing drawn)."""
+    """Send one moving point, shape (n, 3); non-finite frames become empty rows."""
     ok = valid_rows(xyz)
     cols = rr.Points3D.columns(positions=xyz[ok]).partition(ok.astype(np.int32))
     rr.send_columns(entity, indexes=index, columns=cols, recording=rec, strict=True)

@@ -13,6 +13,7 @@ from stabmargin.recording import (SIX_BODY_LINKS, bos_convex_hull, verify_rrd,
 N, RATE, FIRST = 120, 100.0, 7
 LABELS = ["LHEE", "LTOE", "RHEE", "RTOE", "HEAD top"]  # a space needs escaping
 GAP = slice(40, 52)  # frames where LHEE is missing
+INF_FRAME = 60  # frame where LTOE is corrupt
 
 
 def circle_markers():
@@ -23,6 +24,7 @@ def circle_markers():
     phase = 2 * np.pi * t[:, None] + np.arange(5)[None, :] * 1.3
     m = np.stack([r * np.cos(phase), r * np.sin(phase), np.broadcast_to(z, phase.shape)], axis=-1)
     m[GAP, 0] = np.nan
+    m[INF_FRAME, 1, 2] = np.inf  # a corrupt sample must be hidden like a missing one
     return m
 
 
@@ -117,17 +119,21 @@ def test_trial_timelines_are_c3d_frames_and_seconds(trial_file):
     np.testing.assert_allclose(seconds, np.arange(N) / RATE, atol=1e-6)
 
 
-def test_missing_marker_samples_are_empty_not_zero(trial_file):
-    rows = read_rows(trial_file)["/world/markers/LHEE"]
+@pytest.mark.parametrize("j", [0, 1])
+def test_missing_marker_samples_are_empty_not_zero(trial_file, j):
+    rows = read_rows(trial_file)[f"/world/markers/{LABELS[j]}"]
     by_frame = dict(zip(rows["frame"], rows["Points3D:positions"]))
-    truth = circle_markers()[:, 0]
+    truth = circle_markers()[:, j]
     assert len(by_frame) == N  # a row for every frame: missing ones must clear the point
+    n_hidden = 0
     for i in range(N):
         got = by_frame[FIRST + i]
-        if np.isnan(truth[i]).any():
+        if not np.isfinite(truth[i]).all():
             assert got == []
+            n_hidden += 1
         else:
             np.testing.assert_allclose(got[0], truth[i], atol=1e-6)
+    assert n_hidden == (12 if j == 0 else 1)
 
 
 def test_mos_nan_samples_are_dropped(trial_file):
