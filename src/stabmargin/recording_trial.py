@@ -151,9 +151,14 @@ def write_trial_recording(path: str | Path, *, rate_hz: float, first_frame: int,
     Raises
     ------
     ValueError
-        If an array does not have the documented shape (before anything is written).
+        If an array does not have the documented shape, marker labels repeat or
+        ``rate_hz`` is not positive (checked before anything is written).
     """
     labels = [str(s) for s in marker_labels]
+    if len(set(labels)) != len(labels):  # two markers would silently share one entity
+        raise ValueError(f"duplicate marker labels: {sorted({s for s in labels if labels.count(s) > 1})}")
+    if not rate_hz > 0:
+        raise ValueError(f"rate_hz must be positive, got {rate_hz}")
     markers = np.asarray(markers_m, float)
     n = markers.shape[0] if markers.ndim == 3 else -1
     markers = _check_rows(n, "markers_m", markers, (len(labels), 3))

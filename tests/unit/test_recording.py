@@ -102,8 +102,8 @@ def test_trial_file_verifies_and_has_entities_and_blueprint(trial_file):
     verify_rrd(trial_file)
     assert not trial_file.with_suffix(".rrd.part").exists()
     rows = read_rows(trial_file)
-    expected = {*(f"/world/markers/{rr.escape_entity_path_part(m)}" for m in LABELS), "/world/sticks/trunk", "/world/bos",
-                "/world/platform", "/world/com/WFM", "/world/com/HTP", "/world/xcom/WFM",
+    expected = {*(f"/world/markers/{rr.escape_entity_path_part(m)}" for m in LABELS),
+                "/world/sticks/trunk", "/world/bos", "/world/platform", "/world/com/WFM", "/world/com/HTP", "/world/xcom/WFM",
                 "/mos/WFM", "/mos/HTP"}
     assert expected <= set(rows)
     assert "/world/markers/LHEE" in static_entities(trial_file)  # the label, logged once
@@ -205,6 +205,13 @@ def test_bad_shape_raises_before_writing(tmp_path):
     kw["mos_m"] = {"WFM": np.zeros(N - 1)}
     with pytest.raises(ValueError, match="mos_m"):
         write_trial_recording(tmp_path / "t.rrd", **kw)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("change", [{"marker_labels": ["A", "A", "B", "C", "D"]}, {"rate_hz": 0.0}])
+def test_bad_labels_or_rate_raise(tmp_path, change):
+    with pytest.raises(ValueError):
+        write_trial_recording(tmp_path / "t.rrd", **{**trial_kwargs(), **change})
     assert list(tmp_path.iterdir()) == []
 
 
