@@ -56,10 +56,22 @@ def summary_rows(series: dict, kin_rate_hz: float) -> dict[str, dict]:
     return out
 
 
-def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> dict[str, pd.DataFrame]:
-    """Run the trial chain on every included trial of one participant.
+@dataclass
+class Participant:
+    """Everything the per-trial stages need for one participant, read and checked up front."""
 
-    Returns tidy tables: ``timeseries``, ``outcomes``, ``qc``, ``gaps``, ``quiet``.
+    setup: Setup
+    pid: str
+    trials: pd.DataFrame
+    kins: dict
+    troch_m: float
+    troch_source: str
+
+
+def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> Participant:
+    """Read every included trial, calibrate clusters, preprocess, and find trochanteric height.
+
+    Every input problem is raised here, before anything is written.
     """
     setup = Setup.from_config(cfg)
     pid = participant["participant"]
@@ -85,6 +97,17 @@ def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
         source_trial = quiet[0].trial if quiet else trials.iloc[0]["trial"]
         troch = trochanteric_height(kins[source_trial], setup.markerset)
         troch_source = f"measured in trial '{source_trial}'"
+    return Participant(setup, pid, trials, kins, float(troch), troch_source)
+
+
+def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """Run the trial chain on every included trial of one participant.
+
+    Returns tidy tables: ``timeseries``, ``outcomes``, ``qc``, ``gaps``, ``quiet``.
+    """
+    part = prepare_participant(cfg, participant, trials)
+    setup, pid, trials, kins, troch, troch_source = (part.setup, part.pid, part.trials, part.kins,
+                                                     part.troch_m, part.troch_source)
     tables = {k: [] for k in ("timeseries", "outcomes", "qc", "gaps", "quiet")}
     for row in trials.itertuples():
         if row.condition == "static":

@@ -63,6 +63,22 @@ def cmd_process(args) -> None:
     print(f"{args.participant}: {tables['qc'].shape[0]} trials processed -> {out}")
 
 
+def cmd_record(args) -> None:
+    """Write one rerun recording (.rrd) per trial of one participant."""
+    from .sheets import load_sheets
+    from .trial_recordings import record_participant
+
+    cfg = _config(args)
+    people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
+                                 cfg["dataset"]["root"])
+    row = people[people["participant"] == args.participant]
+    if row.empty:
+        raise ValueError(f"participant '{args.participant}' is not in {cfg['dataset']['participants']}")
+    written = record_participant(cfg, row.iloc[0], trials[trials["participant"] == args.participant],
+                                 args.out_dir)
+    print(f"{args.participant}: {len(written)} recordings -> {args.out_dir}")
+
+
 def cmd_aggregate(args) -> None:
     """Concatenate per-participant tables into the study-level tables."""
     from .aggregate import aggregate
@@ -88,6 +104,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
     p.add_argument("--participant", required=True, help="participant id of the sheet")
     p.add_argument("--out-dir", required=True, help="folder for timeseries/outcomes/qc/gaps/quiet.parquet")
+    p = add("record", cmd_record, "rerun recordings (.rrd) of every trial of one participant")
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    p.add_argument("--participant", required=True, help="participant id of the sheet")
+    p.add_argument("--out-dir", required=True, help="folder for <trial>.rrd")
     p = add("aggregate", cmd_aggregate, "concatenate per-participant tables into study tables")
     p.add_argument("--out-dir", required=True, help="study folder, e.g. results/study1")
     p.add_argument("inputs", nargs="+", help="per-participant folders written by `process`")

@@ -128,7 +128,7 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
             series[f"mos_{name}"] = st.margin_of_stability(xcom, *bounds[ax])
             series[f"xcom_rel_{name}"] = xcom - 0.5 * (bounds[ax][0] + bounds[ax][1])
         out[variant] = series
-    out["_bos"] = {f"bos_{st.AXIS_NAMES[ax]}_{k}": b for ax in (0, 1)
+    out["_bos"] = {f"bos_{st.AXIS_NAMES[ax]}_{k}_m": b for ax in (0, 1)
                    for k, b in zip(("min", "max"), bounds[ax])}
     out["_omega"] = {"ap": omega[0], "ml": omega[1]}
     return out

@@ -9,6 +9,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from stabmargin.recording import verify_rrd
+
 BIN = Path(sys.executable).parent
 ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
 
@@ -55,6 +57,9 @@ def test_plugin_gait_example_end_to_end(workdir):
     assert outcomes["mos_ml_mean_m"].notna().all()
     assert {"n_gaps_filled", "n_gaps_left", "cfg_cutoff_hz"} <= set(qc.columns)
     assert (workdir / "results/plugin_gait/logs/study1/participants/BTK01.log").exists()
+    recordings = workdir / "reports/plugin_gait/recordings"
+    assert sorted(p.name for p in (recordings / "PYCGM01").glob("*.rrd")) == ["static.rrd", "walk.rrd"]
+    verify_rrd(recordings / "BTK01" / "walk.rrd")
     # a second run has nothing to do
     assert "Nothing to be done" in snakemake(workdir, "-n", "--configfile",
                                              "config/config.plugin_gait.yaml").stdout + \

@@ -32,4 +32,5 @@ def sheets():
 def final_outputs():
     return [
         f"{RESULTS}/study1/trial_outcomes.parquet",
+        *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]
