@@ -11,6 +11,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/cohort.smk"
 include: "workflow/rules/trials.smk"
 include: "workflow/rules/recordings.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:

@@ -86,6 +86,18 @@ def cmd_aggregate(args) -> None:
     aggregate(args.inputs, Path(args.out_dir))
 
 
+def cmd_report(args) -> None:
+    """Build the HTML report of a run (methods, tables, figures, recordings, provenance)."""
+    from .report import build_report
+    from .sheets import load_sheets
+
+    cfg = _config(args)
+    _, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"], cfg["dataset"]["root"])
+    inputs = [Path(p) for p in trials["path"]]
+    index = build_report(cfg, cfg["results_dir"], cfg["reports_dir"], inputs)
+    print(f"report: {index}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m stabmargin", description=DESCRIPTION,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -111,6 +123,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("aggregate", cmd_aggregate, "concatenate per-participant tables into study tables")
     p.add_argument("--out-dir", required=True, help="study folder, e.g. results/study1")
     p.add_argument("inputs", nargs="+", help="per-participant folders written by `process`")
+    p = add("report", cmd_report, "HTML report of a run into reports_dir/index.html")
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
     for register in _plugins():
         register(sub)
     return parser

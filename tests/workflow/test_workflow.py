@@ -11,29 +11,8 @@ import pytest
 
 from stabmargin.recording import verify_rrd
 
-BIN = Path(sys.executable).parent
-ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+from .conftest import ENV, snakemake
 
-
-def snakemake(cwd, *args, check=True):
-    result = subprocess.run([str(BIN / "snakemake"), *args], cwd=cwd, env=ENV,
-                            capture_output=True, text=True)
-    if check and result.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout}\n{result.stderr}")
-    return result
-
-
-@pytest.fixture()
-def workdir(root, tmp_path):
-    """A copy of the workflow with the real Plug-in Gait example data."""
-    for part in ("Snakefile", "workflow", "config", "data/real"):
-        src, dst = root / part, tmp_path / part
-        if src.is_dir():
-            shutil.copytree(src, dst)
-        else:
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy(src, dst)
-    return tmp_path
 
 
 def test_lint_is_clean(root):
@@ -47,8 +26,8 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     assert re.search(r"^process_participant\s+10$", out, re.M), out
 
 
-def test_plugin_gait_example_end_to_end(workdir):
-    snakemake(workdir, "--cores", "2", "--configfile", "config/config.plugin_gait.yaml")
+def test_plugin_gait_example_end_to_end(pig_run):
+    workdir = pig_run
     results = workdir / "results/plugin_gait/study1"
     outcomes = pd.read_parquet(results / "trial_outcomes.parquet")
     qc = pd.read_parquet(results / "qc.parquet")

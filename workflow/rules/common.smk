@@ -29,8 +29,14 @@ def sheets():
     return [config["dataset"]["participants"], config["dataset"]["trials"]]
 
 
-def final_outputs():
+def report_inputs():
+    """Everything the report shows; the report is the last job of a run."""
     return [
         f"{RESULTS}/study1/trial_outcomes.parquet",
+        f"{RESULTS}/study1/qc_summary.csv",
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]
+
+
+def final_outputs():
+    return [f"{REPORTS}/index.html"]

@@ -42,7 +42,7 @@ rule aggregate_study1:
         expand(f"{RESULTS}/study1/participants/{{participant}}/outcomes.parquet", participant=PARTICIPANTS),
     output:
         multiext(f"{RESULTS}/study1/", "trial_outcomes.parquet", "qc.parquet", "gaps.parquet",
-                 "quiet_com.parquet"),
+                 "quiet_com.parquet", "qc_summary.csv", "mos_peak_summary.csv"),
     conda:
         "../envs/stabmargin.yaml"
     log:

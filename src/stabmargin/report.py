@@ -1,0 +1,184 @@
+"""HTML report of a run: methods from the configuration used, tables, figures, recordings, provenance.
+
+The report is a self-contained folder: ``index.html`` plus ``assets/`` (copies of every table and
+figure it shows, with their CSV/LaTeX/PDF exports) and links to the recordings beside it.
+"""
+from __future__ import annotations
+
+import hashlib
+import html
+import json
+import platform
+import shutil
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+
+import jinja2
+import pandas as pd
+import yaml
+
+from .anthropometry import SegmentModel
+from .config import config_hash
+
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+PINNED = ["numpy", "scipy", "pandas", "pyarrow", "ezc3d", "casadi", "pingouin", "rerun-sdk",
+          "matplotlib", "Jinja2", "PyYAML", "jsonschema", "snakemake"]
+
+#: Artefacts the report shows when a run produced them: path below results -> (section, title, caption).
+ARTEFACTS = {
+    "study1/table_4_2.csv": ("study1", "Table 4.2 — segment proportions and quiet-stance CoM",
+                             "Mass fractions per model and quiet-stance CoM relative to the xiphoid, mean (± SEM)."),
+    "study1/table_4_3.csv": ("study1", "Table 4.3 — agreement of the simplified models with WFM",
+                             "Mean (± SE) of r, RMS and ME per simplified model and direction; F, p of the "
+                             "repeated-measures ANOVA; letters mark significantly different pairs."),
+    "study1/anova.csv": ("study1", "Repeated-measures ANOVAs", "One-way RM ANOVA per direction and outcome "
+                         "(factor: model), Mauchly's test and Greenhouse–Geisser correction."),
+    "study1/posthoc.csv": ("study1", "Post hoc comparisons", "Bonferroni-adjusted paired t-tests."),
+    "study1/figure_4_1.svg": ("study1", "Figure 4.1 — single-trial MoS and error",
+                              "MoS per model and the error against WFM; shaded: analysis window; markers: peak instants."),
+    "study1/figure_4_2.svg": ("study1", "Figure 4.2 — MoS_peak per model and direction",
+                              "Mean ± SE across participants; brackets: Bonferroni-significant pairs."),
+    "study1/mos_peak_summary.csv": ("study1", "MoS_peak per model and direction",
+                                    "Mean (SD) over trials of MoS_peak (m), each definition named."),
+    "fsr/fsr_table.csv": ("study2", "Feasible stability regions", "Boundary of each condition and c̄ beside Hof's."),
+    "fsr/figure_fsr.svg": ("study2", "FSR boundaries", "ċ/ω0 boundary against normalised CoM position c̄."),
+    "lateral/table_6_3.csv": ("study2", "Table 6.3 — adjusted lateral MoS", "Mean ± SD per condition, strategy and FSR model."),
+    "lateral/anova.csv": ("study2", "Mixed ANOVAs", "Within: FSR model; between: strategy."),
+    "lateral/figure_6_4.svg": ("study2", "Figure 6.4 — states at P1", "FSR boundaries with every trial's state at P1."),
+    "lateral/figure_6_6.svg": ("study2", "Figure 6.6 — states at P2", "FSR boundaries with every trial's state at P2."),
+    "study1/qc_summary.csv": ("qc", "Trial quality control", "Gaps filled and left, onset, stepping per trial."),
+    "study1/exclusions.csv": ("qc", "Exclusions", "Trials excluded from the statistics, each with its reason."),
+}
+EXPORT_SUFFIXES = (".csv", ".tex", ".pdf", ".svg")
+
+
+@dataclass
+class Item:
+    title: str
+    caption: str
+    kind: str                      # "table" | "figure"
+    src: str                       # path relative to the report folder
+    html: str = ""
+    exports: list[tuple[str, str]] = field(default_factory=list)
+
+
+def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> list[str]:
+    """Methods paragraphs generated from the configuration actually used."""
+    pre, sta = cfg["preprocessing"], cfg["stability"]
+    correction = ("with Winter's correction of the cut-off for the double pass"
+                  if pre["correct_double_pass"] else
+                  "without correction of the cut-off for the double pass (as in Visual3D and the thesis)")
+    variants = "; ".join(f"{name} ({len(segs)} segments)" for name, segs in model.variants.items())
+    paras = [
+        f"Marker gaps of up to {pre['max_gap_s']:g} s were filled by cubic spline interpolation; longer "
+        "gaps were left missing and reported. Trajectories were low-pass filtered with a "
+        f"{pre['filter_order']}th-order zero-lag Butterworth filter at {pre['cutoff_hz']:g} Hz "
+        f"({pre['filter_order'] // 2}nd-order design run forward and backward), {correction}; series with "
+        "remaining gaps were filtered per contiguous segment.",
+        f"The whole-body centre of mass was computed under {len(model.variants)} segment models "
+        f"({variants}) of the {model.name} model, mass fractions renormalised to sum to one. "
+        "CoM velocity was taken by three-point central difference relative to the platform velocity.",
+        f"The extrapolated CoM used ω0 = √(g/ℓ), g = {sta['gravity_m_s2']:g} m/s², with "
+        f"ℓ = {sta['leg_factor_ap']:g} × trochanteric height (anteroposterior) and "
+        f"{sta['leg_factor_ml']:g} × trochanteric height (mediolateral). The base of support was bounded by "
+        "the extreme foot markers along the analysed axis; MoS = min(b_max − χ, χ − b_min).",
+        f"Perturbation onset was detected where the platform speed exceeded {sta['onset_threshold_m_s']:g} m/s, "
+        f"traced back to {sta['onset_baseline_fraction']:g} of that threshold; the analysis window was "
+        f"{sta['window_s']:g} s from onset. MoS_peak definitions reported: "
+        f"{', '.join(sta['mos_peak_definitions'])}; statistics used "
+        f"{cfg['statistics']['mos_peak_definition']}.",
+        f"Statistics: per direction, one-way repeated-measures ANOVA (factor model), Mauchly's test, "
+        f"Greenhouse–Geisser correction policy '{cfg['statistics']['sphericity_correction']}', "
+        f"Bonferroni-adjusted paired t-tests, α = {cfg['statistics']['alpha']:g}.",
+    ]
+    if ocp:
+        solver = ocp.get("solver", {})
+        paras.append("Feasible stability regions: trapezoidal direct collocation with "
+                     f"{solver.get('n_nodes', 'N')} nodes, solved by IPOPT with exact derivatives (CasADi); "
+                     f"settings: {html.escape(json.dumps(solver, default=str))}.")
+    return paras
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def provenance(cfg: dict, input_files: list[Path]) -> dict:
+    versions = {}
+    for name in ["stabmargin", *PINNED]:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "python": platform.python_version(), "machine": f"{platform.system()} {platform.machine()}",
+            "config_hash": config_hash(cfg), "versions": versions,
+            "inputs": [{"file": str(p), "sha256": _sha256(p)} for p in input_files if p.is_file()]}
+
+
+def _collect(results: Path, out: Path) -> dict[str, list[Item]]:
+    sections: dict[str, list[Item]] = {"study1": [], "study2": [], "qc": []}
+    assets = out / "assets"
+    for rel, (section, title, caption) in ARTEFACTS.items():
+        src = results / rel
+        if not src.is_file():
+            continue
+        exports = []
+        for suffix in EXPORT_SUFFIXES:
+            sibling = src.with_suffix(suffix)
+            if sibling.is_file():
+                dest = assets / rel.replace("/", "_").rsplit(".", 1)[0]
+                dest = dest.with_suffix(suffix)
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(sibling, dest)
+                exports.append((suffix[1:].upper(), dest.relative_to(out).as_posix()))
+        main = next(e for e in exports if e[0] == src.suffix[1:].upper())
+        item = Item(title, caption, "figure" if src.suffix == ".svg" else "table", main[1], exports=exports)
+        if item.kind == "table":
+            table = pd.read_csv(src)
+            if table.empty:
+                continue
+            item.html = table.to_html(index=False, na_rep="–", classes="data",
+                                                 float_format=lambda v: f"{v:.4g}")
+        sections[section].append(item)
+    return sections
+
+
+def _recordings(reports: Path, out: Path) -> list[dict]:
+    found = []
+    for index in sorted((reports / "recordings").glob("*/index.json")):
+        for rec in json.loads(index.read_text())["recordings"]:
+            path = index.parent / rec["file"]
+            if path.is_file():
+                found.append({**rec, "href": Path(path).relative_to(out).as_posix()})
+    for path in sorted((reports / "recordings" / "fsr").glob("*.rrd")):
+        found.append({"participant": "FSR", "trial": path.stem, "condition": "fsr", "direction": "",
+                      "href": path.relative_to(out).as_posix()})
+    return found
+
+
+def build_report(cfg: dict, results_dir: str | Path, reports_dir: str | Path,
+                 input_files: list[Path] | None = None) -> Path:
+    """Write ``<reports_dir>/index.html`` and its assets; returns the index path."""
+    results, out = Path(results_dir), Path(reports_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    model = SegmentModel.from_yaml(cfg["segment_model"])
+    ocp_path = Path(cfg.get("fsr", {}).get("model", ""))
+    ocp = yaml.safe_load(ocp_path.read_text()) if cfg["fsr"].get("enabled") and ocp_path.is_file() else None
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=True)
+    page = env.get_template("report.html.j2").render(
+        cfg=cfg, simulated=cfg["dataset"]["simulated"], methods=methods_text(cfg, model, ocp),
+        sections=_collect(results, out), recordings=_recordings(out, out),
+        provenance=provenance(cfg, input_files or []),
+        config_yaml=yaml.safe_dump(cfg, sort_keys=False))
+    index = out / "index.html"
+    tmp = index.with_name("index.html.part")
+    tmp.write_text(page)
+    tmp.replace(index)
+    return index

@@ -1,0 +1,64 @@
+"""The HTML report of a run, opened in headless Chromium."""
+import re
+import shutil
+import subprocess
+import tempfile
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import pytest
+import yaml
+
+from stabmargin.anthropometry import SegmentModel
+from stabmargin.config import validate_config
+from stabmargin.report import methods_text
+
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--enable-logging=stderr", "--v=0"]
+
+
+class Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.targets = []
+
+    def handle_starttag(self, tag, attrs):
+        for name, value in attrs:
+            if name in ("href", "src") and value:
+                self.targets.append(value)
+
+
+def test_methods_text_follows_the_configuration(root):
+    model = SegmentModel.from_yaml(root / "config/segment_models/winter_variants.yaml")
+    cfg = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()))
+    before = " ".join(methods_text(cfg, model))
+    cfg["preprocessing"]["cutoff_hz"] = 8.5
+    cfg["preprocessing"]["correct_double_pass"] = True
+    after = " ".join(methods_text(cfg, model))
+    assert "at 6 Hz" in before and "at 8.5 Hz" in after and "Winter's correction" in after
+    assert before != after
+
+
+def test_report_opens_without_console_errors_or_broken_links(pig_run, tmp_path):
+    chromium = shutil.which("chromium")
+    assert chromium, "Debian's chromium is needed for this test (`apt-get install chromium`; .ci/run installs it)"
+    index = pig_run / "reports/plugin_gait/index.html"
+    page = index.read_text()
+    parser = Links()
+    parser.feed(page)
+    local = [t for t in parser.targets if not t.startswith(("#", "http:", "https:", "mailto:"))]
+    assert any(t.endswith(".rrd") for t in local) and any(t.endswith(".csv") for t in local)
+    broken = [t for t in local if not (index.parent / unquote(urlparse(t).path)).is_file()]
+    assert not broken, f"broken links: {broken}"
+    anchors = set(re.findall(r'id="([^"]+)"', page))
+    assert all(t[1:] in anchors for t in parser.targets if t.startswith("#"))
+    shot = tmp_path / "report.png"
+    result = subprocess.run([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={tempfile.mkdtemp()}",
+                             "--window-size=1200,2000", f"--screenshot={shot}", index.as_uri()],
+                            capture_output=True, text=True, timeout=120)
+    console = [line for line in result.stderr.splitlines() if ":CONSOLE" in line]
+    assert not console, console
+    assert shot.is_file() and shot.stat().st_size > 10_000
+    shutil.copy(shot, pig_run / "report-screenshot.png")
