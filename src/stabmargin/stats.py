@@ -1,0 +1,288 @@
+"""Repeated-measures and mixed-design ANOVAs, post hoc tests and outlier rules.
+
+All functions take tidy (long) DataFrames and return tidy DataFrames. The arithmetic is
+delegated to pingouin; this module adds the policies the thesis specifies (Greenhouse–Geisser
+correction when Mauchly's test fails, Bonferroni post hoc tests only after a significant
+ANOVA), complete-case handling that says whom it dropped, and report strings.
+
+Effect sizes: both partial eta squared (``eta2_partial`` = SS_effect / (SS_effect + SS_error),
+what SPSS reports) and generalised eta squared (``eta2_generalised``, Bakeman 2005, what R's
+``ez``/``afex`` report) are given for one-way designs; mixed designs give partial eta squared.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+GG_POLICIES = ("auto", "always", "never")
+
+ANOVA_COLUMNS = ["F", "df1", "df2", "df1_corrected", "df2_corrected", "p", "p_corrected",
+                 "epsilon_gg", "mauchly_W", "mauchly_p", "sphericity_corrected", "p_report",
+                 "significant", "eta2_partial", "eta2_generalised", "n", "F_report"]
+POSTHOC_COLUMNS = ["A", "B", "T", "dof", "p_unc", "p_bonf", "significant"]
+
+
+def _pingouin():
+    # Imported lazily: pingouin takes ~1.5 s to import, and table/plot code never needs it.
+    import pingouin
+    return pingouin
+
+
+def _check_policy(correction: str) -> None:
+    if correction not in GG_POLICIES:
+        raise ValueError(f"correction must be one of {GG_POLICIES}, got {correction!r}")
+
+
+def format_df(value: float) -> str:
+    """Degrees of freedom as in the thesis: integers bare, corrected values to 2 decimals."""
+    return f"{value:.0f}" if float(value).is_integer() else f"{value:.2f}"
+
+
+def format_f(f_value: float, df1: float, df2: float) -> str:
+    """Report string such as ``F(1.45, 13.04) = 118.6``.
+
+    F gets four significant figures at most two decimals, matching the thesis' style.
+    """
+    if not np.isfinite(f_value):
+        return f"F({format_df(df1)}, {format_df(df2)}) = NaN"
+    text = f"{f_value:.2f}" if abs(f_value) < 100 else f"{f_value:.1f}"
+    return f"F({format_df(df1)}, {format_df(df2)}) = {text}"
+
+
+def complete_cases(data: pd.DataFrame, dv: str, within: str, subject: str,
+                   levels: list | None = None) -> tuple[pd.DataFrame, list]:
+    """Keep subjects with a finite value in every level of ``within``.
+
+    Returns the filtered long data and the list of dropped subjects, so the caller can report
+    them (an ANOVA silently losing participants is a common, invisible error).
+    """
+    levels = list(levels) if levels is not None else list(pd.unique(data[within]))
+    sub = data[data[within].isin(levels)]
+    wide = sub.pivot_table(index=subject, columns=within, values=dv, aggfunc="mean")
+    wide = wide.reindex(columns=levels)
+    ok = np.isfinite(wide.to_numpy(dtype=float)).all(axis=1)
+    dropped = [s for s, keep in zip(wide.index, ok) if not keep]
+    return sub[~sub[subject].isin(dropped)], dropped
+
+
+def rm_anova_oneway(data: pd.DataFrame, dv: str, within: str, subject: str,
+                    correction: str = "auto", alpha: float = 0.05,
+                    sphericity_alpha: float = 0.05) -> dict:
+    """One-way repeated-measures ANOVA with the Greenhouse–Geisser policy applied.
+
+    Parameters
+    ----------
+    data : DataFrame
+        Long format, one row per subject × level (cell means; duplicates are averaged).
+    dv, within, subject : str
+        Column names of the outcome, the within factor and the subject identifier.
+    correction : {'auto', 'always', 'never'}
+        'auto' corrects the dfs and p by the GG epsilon when Mauchly's p < ``sphericity_alpha``.
+    alpha : float
+        Significance level for ``significant`` (applied to the reported p).
+
+    Returns
+    -------
+    dict
+        Keys :data:`ANOVA_COLUMNS`. ``df*_corrected``/``p_corrected`` are always the GG values;
+        ``sphericity_corrected`` says whether they are the ones reported (``p_report``,
+        ``F_report``).
+    """
+    _check_policy(correction)
+    data = data.groupby([subject, within], as_index=False, observed=True)[dv].mean()
+    aov = _pingouin().rm_anova(data=data, dv=dv, within=within, subject=subject,
+                               correction=True, detailed=True, effsize="ng2")
+    eff, err = aov.iloc[0], aov.iloc[1]
+    f_value, df1, df2 = float(eff["F"]), float(eff["DF"]), float(err["DF"])
+    eps = float(eff.get("eps", 1.0))
+    # pingouin omits the sphericity test when it is trivially met (two levels).
+    mauchly_w = float(eff.get("W_spher", 1.0))
+    mauchly_p = float(eff.get("p_spher", 1.0))
+    p_gg = float(eff.get("p_GG_corr", eff["p_unc"]))
+    corrected = correction == "always" or (correction == "auto" and mauchly_p < sphericity_alpha)
+    p_report = p_gg if corrected else float(eff["p_unc"])
+    shown = (eps * df1, eps * df2) if corrected else (df1, df2)
+    return {"F": f_value, "df1": df1, "df2": df2, "df1_corrected": eps * df1,
+            "df2_corrected": eps * df2, "p": float(eff["p_unc"]), "p_corrected": p_gg,
+            "epsilon_gg": eps, "mauchly_W": mauchly_w, "mauchly_p": mauchly_p,
+            "sphericity_corrected": bool(corrected), "p_report": p_report,
+            "significant": bool(p_report < alpha),
+            "eta2_partial": float(eff["SS"] / (eff["SS"] + err["SS"])),
+            "eta2_generalised": float(eff["ng2"]), "n": int(data[subject].nunique()),
+            "F_report": format_f(f_value, *shown)}
+
+
+def pairwise_bonferroni(data: pd.DataFrame, dv: str, within: str, subject: str,
+                        alpha: float = 0.05, levels: list | None = None) -> pd.DataFrame:
+    """Paired t-tests between all levels of ``within``, Bonferroni-adjusted.
+
+    ``p_bonf = min(1, p_unc × number of comparisons)``. Pairs follow ``levels`` order
+    (default: order of appearance) rather than pingouin's alphabetical order.
+    """
+    data = data.groupby([subject, within], as_index=False, observed=True)[dv].mean()
+    res = _pingouin().pairwise_tests(data=data, dv=dv, within=within, subject=subject,
+                                     padjust="bonf")
+    levels = list(levels) if levels is not None else list(pd.unique(data[within]))
+    rows = []
+    for _, row in res.iterrows():
+        a, b, t = row["A"], row["B"], float(row["T"])
+        if levels.index(a) > levels.index(b):  # keep A before B in the model order
+            a, b, t = b, a, -t
+        rows.append({"A": a, "B": b, "T": t, "dof": float(row["dof"]),
+                     "p_unc": float(row["p_unc"]), "p_bonf": float(row["p_corr"]),
+                     "significant": bool(row["p_corr"] < alpha),
+                     "_order": (levels.index(a), levels.index(b))})
+    out = pd.DataFrame(rows, columns=POSTHOC_COLUMNS + ["_order"])
+    return out.sort_values("_order").drop(columns="_order").reset_index(drop=True)
+
+
+def case_ids(data: pd.DataFrame, participant: str = "participant", between: str = "strategy",
+             out: str = "case", sep: str = "|") -> pd.DataFrame:
+    """Add a subject id that is unique per participant × between-level.
+
+    A participant who used both strategies then counts as one case in each strategy group
+    (the thesis' rule for Study 2), and the two cases are never paired with each other.
+    """
+    data = data.copy()
+    data[out] = data[participant].astype(str) + sep + data[between].astype(str)
+    return data
+
+
+def exclude_outliers(data: pd.DataFrame, dv: str, cell: list[str], subject: str,
+                     rule: dict | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Apply an explicit outlier rule and report what it removed.
+
+    Parameters
+    ----------
+    rule : dict or None
+        ``None`` or ``{'method': 'none'}`` keeps everything. ``{'method': 'z', 'k': 3.0}``
+        flags values with ``|x − mean| / SD > k`` within each ``cell`` (SD with ddof=1).
+        A flagged subject is removed from every cell, because a repeated-measures design
+        needs complete cases.
+
+    Returns
+    -------
+    kept : DataFrame
+    report : DataFrame
+        One row per flagged value: subject, the cell columns, dv, value, z, rule.
+    """
+    rule = rule or {"method": "none"}
+    cols = [subject, *cell, "dv", "value", "z", "rule"]
+    if rule.get("method", "none") == "none":
+        return data.copy(), pd.DataFrame(columns=cols)
+    if rule["method"] != "z":
+        raise ValueError(f"unknown outlier rule {rule['method']!r}; use 'none' or 'z'")
+    k = float(rule["k"])
+    grouped = data.groupby(cell, observed=True)[dv]
+    z = (data[dv] - grouped.transform("mean")) / grouped.transform("std", ddof=1)
+    flagged = data.loc[z.abs() > k, [subject, *cell, dv]].rename(columns={dv: "value"})
+    report = flagged.assign(dv=dv, z=z[flagged.index], rule=f"|z| > {k:g} within cell")
+    kept = data[~data[subject].isin(flagged[subject])].copy()
+    return kept, report[cols].reset_index(drop=True)
+
+
+def mixed_anova(data: pd.DataFrame, dv: str, within: str, between: str, subject: str,
+                correction: str = "auto", alpha: float = 0.05,
+                sphericity_alpha: float = 0.05) -> pd.DataFrame:
+    """Split-plot ANOVA (one within, one between factor) with the GG policy applied.
+
+    Epsilon and Mauchly's test come from the pooled within-group covariance (as SPSS).
+    With unequal group sizes the within-factor SS uses weighted (grand) means, i.e. pingouin's
+    type II decomposition; SPSS' default type III differs in that case only for the within
+    main effect. Subjects missing a within level are dropped (complete cases).
+
+    Returns
+    -------
+    DataFrame
+        One row per source (``between``, ``within``, ``interaction``), columns ``source`` and
+        :data:`ANOVA_COLUMNS` (``eta2_generalised`` is NaN: partial eta squared is reported).
+    """
+    _check_policy(correction)
+    data = data.groupby([subject, between, within], as_index=False, observed=True)[dv].mean()
+    data, _ = complete_cases(data, dv, within, subject)
+    aov = _pingouin().mixed_anova(data=data, dv=dv, within=within, subject=subject,
+                                  between=between, correction=True, effsize="np2")
+    n = int(data[subject].nunique())
+    rows = []
+    for i, source in enumerate([between, within, "interaction"]):
+        r = aov.iloc[i]
+        f_value, df1, df2 = float(r["F"]), float(r["DF1"]), float(r["DF2"])
+        is_within = i > 0
+        eps = float(r["eps"]) if is_within else 1.0
+        mauchly_p = float(r.get("p_spher", 1.0)) if is_within else np.nan
+        corrected = is_within and (correction == "always" or (
+            correction == "auto" and mauchly_p < sphericity_alpha))
+        p_gg = float(r.get("p_GG_corr", r["p_unc"])) if is_within else float(r["p_unc"])
+        p_report = p_gg if corrected else float(r["p_unc"])
+        shown = (eps * df1, eps * df2) if corrected else (df1, df2)
+        rows.append({"source": source, "F": f_value, "df1": df1, "df2": df2,
+                     "df1_corrected": eps * df1, "df2_corrected": eps * df2,
+                     "p": float(r["p_unc"]), "p_corrected": p_gg, "epsilon_gg": eps,
+                     "mauchly_W": float(r.get("W_spher", 1.0)) if is_within else np.nan,
+                     "mauchly_p": mauchly_p, "sphericity_corrected": bool(corrected),
+                     "p_report": p_report, "significant": bool(p_report < alpha),
+                     "eta2_partial": float(r["np2"]), "eta2_generalised": np.nan, "n": n,
+                     "F_report": format_f(f_value, *shown)})
+    return pd.DataFrame(rows, columns=["source"] + ANOVA_COLUMNS)
+
+
+def mixed_posthoc(data: pd.DataFrame, dv: str, within: str, between: str, subject: str,
+                  anova: pd.DataFrame, alpha: float = 0.05) -> pd.DataFrame:
+    """Bonferroni post hoc tests for every significant source of a :func:`mixed_anova`.
+
+    Within main effect: paired t-tests across all cases. Between main effect: pooled-variance
+    t-tests of subject means (with two groups this is the F test itself). Interaction: paired
+    tests of ``within`` levels inside each ``between`` group, Bonferroni within the group.
+    """
+    data = data.groupby([subject, between, within], as_index=False, observed=True)[dv].mean()
+    data, _ = complete_cases(data, dv, within, subject)
+    sig = dict(zip(anova["source"], anova["significant"]))
+    parts = []
+    if sig.get(within):
+        parts.append(pairwise_bonferroni(data, dv, within, subject, alpha)
+                     .assign(effect=within, group=""))
+    if sig.get("interaction"):
+        for g, sub in data.groupby(between, observed=True):
+            parts.append(pairwise_bonferroni(sub, dv, within, subject, alpha)
+                         .assign(effect="interaction", group=str(g)))
+    if sig.get(between):
+        means = data.groupby([subject, between], as_index=False, observed=True)[dv].mean()
+        res = _pingouin().pairwise_tests(data=means, dv=dv, between=between, padjust="bonf",
+                                         correction=False)
+        # pingouin leaves p_corr empty for a single comparison, where Bonferroni is a no-op.
+        p_bonf = (res["p_corr"] if "p_corr" in res else res["p_unc"]).fillna(res["p_unc"])
+        parts.append(pd.DataFrame({"A": res["A"], "B": res["B"], "T": res["T"],
+                                   "dof": res["dof"].astype(float), "p_unc": res["p_unc"],
+                                   "p_bonf": p_bonf, "significant": p_bonf < alpha,
+                                   "effect": between, "group": ""}))
+    cols = ["effect", "group"] + POSTHOC_COLUMNS
+    if not parts:
+        return pd.DataFrame(columns=cols)
+    return pd.concat(parts, ignore_index=True)[cols]
+
+
+def write_csv_atomic(df: pd.DataFrame, path: str | os.PathLike, **kwargs) -> Path:
+    """Write a CSV via a temporary file in the same directory and an atomic rename.
+
+    A reader (or Snakemake) never sees a half-written file.
+    """
+    return write_text_atomic(df.to_csv(index=False, **kwargs), path)
+
+
+def write_text_atomic(text: str, path: str | os.PathLike) -> Path:
+    """Write text atomically (temporary file in the target directory, then ``os.replace``)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
