@@ -13,10 +13,13 @@ from __future__ import annotations
 
 import os
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy import stats as sps
+from scipy.linalg import helmert
 
 GG_POLICIES = ("auto", "always", "never")
 
@@ -30,6 +33,14 @@ def _pingouin():
     # Imported lazily: pingouin takes ~1.5 s to import, and table/plot code never needs it.
     import pingouin
     return pingouin
+
+
+def _pg(function: str, **kwargs):
+    """Call a pingouin function, silencing the pandas deprecation warnings it triggers."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=DeprecationWarning, module="pingouin")
+        warnings.filterwarnings("ignore", category=FutureWarning, module="pingouin")
+        return getattr(_pingouin(), function)(**kwargs)
 
 
 def _check_policy(correction: str) -> None:
@@ -94,7 +105,7 @@ def rm_anova_oneway(data: pd.DataFrame, dv: str, within: str, subject: str,
     """
     _check_policy(correction)
     data = data.groupby([subject, within], as_index=False, observed=True)[dv].mean()
-    aov = _pingouin().rm_anova(data=data, dv=dv, within=within, subject=subject,
+    aov = _pg("rm_anova", data=data, dv=dv, within=within, subject=subject,
                                correction=True, detailed=True, effsize="ng2")
     eff, err = aov.iloc[0], aov.iloc[1]
     f_value, df1, df2 = float(eff["F"]), float(eff["DF"]), float(err["DF"])
@@ -124,7 +135,7 @@ def pairwise_bonferroni(data: pd.DataFrame, dv: str, within: str, subject: str,
     (default: order of appearance) rather than pingouin's alphabetical order.
     """
     data = data.groupby([subject, within], as_index=False, observed=True)[dv].mean()
-    res = _pingouin().pairwise_tests(data=data, dv=dv, within=within, subject=subject,
+    res = _pg("pairwise_tests", data=data, dv=dv, within=within, subject=subject,
                                      padjust="bonf")
     levels = list(levels) if levels is not None else list(pd.unique(data[within]))
     rows = []
@@ -187,13 +198,19 @@ def exclude_outliers(data: pd.DataFrame, dv: str, cell: list[str], subject: str,
 
 def mixed_anova(data: pd.DataFrame, dv: str, within: str, between: str, subject: str,
                 correction: str = "auto", alpha: float = 0.05,
-                sphericity_alpha: float = 0.05) -> pd.DataFrame:
+                sphericity_alpha: float = 0.05, ss_type: int = 3) -> pd.DataFrame:
     """Split-plot ANOVA (one within, one between factor) with the GG policy applied.
 
     Epsilon and Mauchly's test come from the pooled within-group covariance (as SPSS).
-    With unequal group sizes the within-factor SS uses weighted (grand) means, i.e. pingouin's
-    type II decomposition; SPSS' default type III differs in that case only for the within
-    main effect. Subjects missing a within level are dropped (complete cases).
+    Subjects missing a within level are dropped (complete cases).
+
+    Parameters
+    ----------
+    ss_type : {2, 3}
+        Only matters with unequal group sizes, and only for the within main effect.
+        3 (default, SPSS' default, which the thesis used) tests the unweighted mean of the
+        group means; 2 (pingouin's) the weighted grand mean. Between and interaction effects
+        are the same under both.
 
     Returns
     -------
@@ -202,32 +219,63 @@ def mixed_anova(data: pd.DataFrame, dv: str, within: str, between: str, subject:
         :data:`ANOVA_COLUMNS` (``eta2_generalised`` is NaN: partial eta squared is reported).
     """
     _check_policy(correction)
+    if ss_type not in (2, 3):
+        raise ValueError(f"ss_type must be 2 or 3, got {ss_type!r}")
     data = data.groupby([subject, between, within], as_index=False, observed=True)[dv].mean()
     data, _ = complete_cases(data, dv, within, subject)
-    aov = _pingouin().mixed_anova(data=data, dv=dv, within=within, subject=subject,
-                                  between=between, correction=True, effsize="np2")
+    aov = _pg("mixed_anova", data=data, dv=dv, within=within, subject=subject,
+              between=between, correction=True, effsize="np2")
+    aov = aov.set_index("Source")
+    if ss_type == 3:
+        aov.loc[within, ["F", "p_unc", "p_GG_corr", "np2"]] = _within_type3(
+            data, dv, within, between, subject, float(aov.loc[within, "eps"]))
     n = int(data[subject].nunique())
-    rows = []
-    for i, source in enumerate([between, within, "interaction"]):
-        r = aov.iloc[i]
-        f_value, df1, df2 = float(r["F"]), float(r["DF1"]), float(r["DF2"])
-        is_within = i > 0
-        eps = float(r["eps"]) if is_within else 1.0
-        mauchly_p = float(r.get("p_spher", 1.0)) if is_within else np.nan
-        corrected = is_within and (correction == "always" or (
-            correction == "auto" and mauchly_p < sphericity_alpha))
-        p_gg = float(r.get("p_GG_corr", r["p_unc"])) if is_within else float(r["p_unc"])
-        p_report = p_gg if corrected else float(r["p_unc"])
-        shown = (eps * df1, eps * df2) if corrected else (df1, df2)
-        rows.append({"source": source, "F": f_value, "df1": df1, "df2": df2,
-                     "df1_corrected": eps * df1, "df2_corrected": eps * df2,
-                     "p": float(r["p_unc"]), "p_corrected": p_gg, "epsilon_gg": eps,
-                     "mauchly_W": float(r.get("W_spher", 1.0)) if is_within else np.nan,
-                     "mauchly_p": mauchly_p, "sphericity_corrected": bool(corrected),
-                     "p_report": p_report, "significant": bool(p_report < alpha),
-                     "eta2_partial": float(r["np2"]), "eta2_generalised": np.nan, "n": n,
-                     "F_report": format_f(f_value, *shown)})
-    return pd.DataFrame(rows, columns=["source"] + ANOVA_COLUMNS)
+    rows = [_mixed_row(between, aov.loc[between], False, correction, alpha, sphericity_alpha)]
+    for source, key in [(within, within), ("interaction", "Interaction")]:
+        rows.append(_mixed_row(source, aov.loc[key], True, correction, alpha,
+                               sphericity_alpha))
+    return pd.DataFrame(rows, columns=["source"] + ANOVA_COLUMNS).assign(n=n)
+
+
+def _within_type3(data, dv, within, between, subject, eps) -> list[float]:
+    """Type III within main effect: F, p, GG p and partial eta squared.
+
+    With orthonormal contrasts Y (subjects × k−1), the effect tests that the unweighted mean
+    of the group means of Y is zero: SS = |ȳ_u|² / (Σ 1/n_g / G²); the error is the pooled
+    within-group residual SS of Y, the same as in the univariate split-plot decomposition.
+    """
+    wide = data.pivot_table(index=[between, subject], columns=within, values=dv, sort=False)
+    y = wide.to_numpy(dtype=float) @ helmert(wide.shape[1]).T
+    groups = wide.index.get_level_values(between)
+    means = pd.DataFrame(y).groupby(np.asarray(groups)).mean().to_numpy()
+    n_g = pd.Series(groups).value_counts().to_numpy()
+    g, d = len(n_g), y.shape[1]
+    ss = (means.mean(axis=0) ** 2).sum() / ((1 / n_g).sum() / g ** 2)
+    resid = y - pd.DataFrame(y).groupby(np.asarray(groups)).transform("mean").to_numpy()
+    ss_err, df_err = (resid ** 2).sum(), d * (len(y) - g)
+    f_value = (ss / d) / (ss_err / df_err)
+    return [f_value, sps.f.sf(f_value, d, df_err),
+            sps.f.sf(f_value, eps * d, eps * df_err), ss / (ss + ss_err)]
+
+
+def _mixed_row(source, r, is_within, correction, alpha, sphericity_alpha) -> dict:
+    """One tidy row of the mixed ANOVA from a pingouin row, with the GG policy applied."""
+    f_value, df1, df2 = float(r["F"]), float(r["DF1"]), float(r["DF2"])
+    eps = float(r["eps"]) if is_within else 1.0
+    mauchly_p = float(r.get("p_spher", 1.0)) if is_within else np.nan
+    corrected = is_within and (correction == "always" or (
+        correction == "auto" and mauchly_p < sphericity_alpha))
+    p_gg = float(r.get("p_GG_corr", r["p_unc"])) if is_within else float(r["p_unc"])
+    p_report = p_gg if corrected else float(r["p_unc"])
+    shown = (eps * df1, eps * df2) if corrected else (df1, df2)
+    return {"source": source, "F": f_value, "df1": df1, "df2": df2,
+            "df1_corrected": eps * df1, "df2_corrected": eps * df2,
+            "p": float(r["p_unc"]), "p_corrected": p_gg, "epsilon_gg": eps,
+            "mauchly_W": float(r.get("W_spher", 1.0)) if is_within else np.nan,
+            "mauchly_p": mauchly_p, "sphericity_corrected": bool(corrected),
+            "p_report": p_report, "significant": bool(p_report < alpha),
+            "eta2_partial": float(r["np2"]), "eta2_generalised": np.nan,
+            "F_report": format_f(f_value, *shown)}
 
 
 def mixed_posthoc(data: pd.DataFrame, dv: str, within: str, between: str, subject: str,
@@ -251,7 +299,7 @@ def mixed_posthoc(data: pd.DataFrame, dv: str, within: str, between: str, subjec
                          .assign(effect="interaction", group=str(g)))
     if sig.get(between):
         means = data.groupby([subject, between], as_index=False, observed=True)[dv].mean()
-        res = _pingouin().pairwise_tests(data=means, dv=dv, between=between, padjust="bonf",
+        res = _pg("pairwise_tests", data=means, dv=dv, between=between, padjust="bonf",
                                          correction=False)
         # pingouin leaves p_corr empty for a single comparison, where Bonferroni is a no-op.
         p_bonf = (res["p_corr"] if "p_corr" in res else res["p_unc"]).fillna(res["p_unc"])

@@ -133,7 +133,8 @@ def mixed_fixture(sizes=(7, 5), k=3, seed=8):
     cov = np.diag([0.2, 1.0, 3.0][:k]) + 0.3
     blocks, rows = [], []
     for g, n in enumerate(sizes):
-        x = rng.multivariate_normal(np.array([0.0, 0.8, 1.5][:k]) + g * np.arange(k), cov, n)
+        shift = (-1) ** g * 0.7 * np.arange(k)  # group × model interaction
+        x = rng.multivariate_normal(np.array([0.0, 0.8, 1.5][:k]) + shift, cov, n)
         blocks.append(x)
         for i in range(n):
             for j in range(k):
@@ -169,10 +170,11 @@ def split_plot_numpy(blocks):
             "between": (f_b, p_b), "eps": eps}
 
 
-@pytest.mark.parametrize("sizes", [(6, 6), (7, 5)])
-def test_mixed_anova_matches_split_plot_decomposition(sizes):
+@pytest.mark.parametrize("sizes, ss_type", [((6, 6), 3), ((7, 5), 2)])
+def test_mixed_anova_matches_split_plot_decomposition(sizes, ss_type):
     blocks, data = mixed_fixture(sizes)
-    res = mixed_anova(data, "y", "fsr", "strategy", "case", correction="always")
+    res = mixed_anova(data, "y", "fsr", "strategy", "case", correction="always",
+                      ss_type=ss_type)
     ref = split_plot_numpy(blocks)
     by = res.set_index("source")
     for source, key in [("fsr", "within"), ("interaction", "interaction")]:
@@ -184,6 +186,35 @@ def test_mixed_anova_matches_split_plot_decomposition(sizes):
     assert by.loc["strategy", "F"] == pytest.approx(ref["between"][0], abs=1e-6)
     assert by.loc["strategy", "p"] == pytest.approx(ref["between"][1], abs=1e-6)
     assert by.loc["fsr", "n"] == sum(sizes)
+
+
+def test_mixed_anova_type3_matches_ols_on_contrasts():
+    """Type III within effect = sum over orthonormal contrasts of the OLS intercept SS
+    under sum-to-zero coding of the groups (statsmodels anova_lm typ=3)."""
+    import statsmodels.formula.api as smf
+    from statsmodels.stats.anova import anova_lm
+    blocks, data = mixed_fixture((8, 4, 5), seed=11)
+    res = mixed_anova(data, "y", "fsr", "strategy", "case", correction="always")
+    by = res.set_index("source")
+    y = np.vstack(blocks) @ helmert(3).T
+    groups = np.repeat(["g0", "g1", "g2"], [8, 4, 5])
+    ss = ss_err = 0.0
+    for c in range(y.shape[1]):
+        fit = smf.ols("v ~ C(g, Sum)", pd.DataFrame({"v": y[:, c], "g": groups})).fit()
+        table = anova_lm(fit, typ=3)
+        ss += table.loc["Intercept", "sum_sq"]
+        ss_err += table.loc["Residual", "sum_sq"]
+    df_err = 2 * (17 - 3)
+    f = (ss / 2) / (ss_err / df_err)
+    eps = split_plot_numpy(blocks)["eps"]
+    assert by.loc["fsr", "F"] == pytest.approx(f, abs=1e-6)
+    assert by.loc["fsr", "p"] == pytest.approx(sps.f.sf(f, 2, df_err), abs=1e-6)
+    assert by.loc["fsr", "p_corrected"] == pytest.approx(
+        sps.f.sf(f, 2 * eps, df_err * eps), abs=1e-6)
+    assert by.loc["fsr", "eta2_partial"] == pytest.approx(ss / (ss + ss_err), abs=1e-9)
+    type2 = mixed_anova(data, "y", "fsr", "strategy", "case", ss_type=2).set_index("source")
+    assert abs(type2.loc["fsr", "F"] - f) > 1e-3  # unbalanced: the two types really differ
+    assert type2.loc["interaction", "F"] == pytest.approx(by.loc["interaction", "F"])
 
 
 def test_case_ids_make_one_case_per_strategy():
