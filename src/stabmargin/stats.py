@@ -173,7 +173,8 @@ def exclude_outliers(data: pd.DataFrame, dv: str, cell: list[str], subject: str,
         ``None`` or ``{'method': 'none'}`` keeps everything. ``{'method': 'z', 'k': 3.0}``
         flags values with ``|x − mean| / SD > k`` within each ``cell`` (SD with ddof=1).
         A flagged subject is removed from every cell, because a repeated-measures design
-        needs complete cases.
+        needs complete cases. Note that in a cell of n values |z| ≤ (n − 1)/√n, so e.g.
+        k = 3 can never flag anything when n ≤ 10; a ``UserWarning`` says so.
 
     Returns
     -------
@@ -189,6 +190,11 @@ def exclude_outliers(data: pd.DataFrame, dv: str, cell: list[str], subject: str,
         raise ValueError(f"unknown outlier rule {rule['method']!r}; use 'none' or 'z'")
     k = float(rule["k"])
     grouped = data.groupby(cell, observed=True)[dv]
+    n_max = int(grouped.count().max())
+    if k >= (n_max - 1) / np.sqrt(n_max):
+        warnings.warn(f"outlier rule |z| > {k:g} cannot flag anything in cells of at most "
+                      f"{n_max} values (max |z| = {(n_max - 1) / np.sqrt(n_max):.2f})",
+                      UserWarning, stacklevel=2)
     z = (data[dv] - grouped.transform("mean")) / grouped.transform("std", ddof=1)
     flagged = data.loc[z.abs() > k, [subject, *cell, dv]].rename(columns={dv: "value"})
     report = flagged.assign(dv=dv, z=z[flagged.index], rule=f"|z| > {k:g} within cell")
@@ -311,6 +317,31 @@ def mixed_posthoc(data: pd.DataFrame, dv: str, within: str, between: str, subjec
     if not parts:
         return pd.DataFrame(columns=cols)
     return pd.concat(parts, ignore_index=True)[cols]
+
+
+def run_mixed_design(data: pd.DataFrame, dv: str, within: str, between: str,
+                     participant: str = "participant", outlier_rule: dict | None = None,
+                     correction: str = "auto", alpha: float = 0.05,
+                     sphericity_alpha: float = 0.05, ss_type: int = 3):
+    """Case ids → outlier rule → mixed ANOVA → Bonferroni post hoc, in one call.
+
+    ``data`` is long: one row per participant × between-level × within-level (trial values
+    are averaged per case and level). A participant appearing in two between-levels becomes
+    two cases (see :func:`case_ids`).
+
+    Returns
+    -------
+    anova, posthoc, excluded : DataFrame
+        ``excluded`` is the report of :func:`exclude_outliers` (empty under no rule).
+    """
+    data = case_ids(data, participant, between, out="case")
+    data = data.groupby(["case", participant, between, within], as_index=False,
+                        observed=True)[dv].mean()
+    kept, excluded = exclude_outliers(data, dv, [between, within], "case", outlier_rule)
+    anova = mixed_anova(kept, dv, within, between, "case", correction, alpha,
+                        sphericity_alpha, ss_type)
+    posthoc = mixed_posthoc(kept, dv, within, between, "case", anova, alpha)
+    return anova, posthoc, excluded
 
 
 def write_csv_atomic(df: pd.DataFrame, path: str | os.PathLike, **kwargs) -> Path:

@@ -25,6 +25,7 @@ SEGMENT_COLUMNS = ["model", "segment", "mass_fraction"]
 OUTCOMES = ["mos_peak_m", "r", "rms_m", "me_m"]
 ERROR_OUTCOMES = ["r", "rms_m", "me_m"]  # compare a simplified model with the reference
 DIRECTION_ORDER = ["forward", "backward", "left", "right"]
+MIN_CASES = 3  # fewer complete participants than this: the ANOVA is reported as not computed
 
 DEFAULT_CONFIG = {
     "reference_model": "WFM",
@@ -161,6 +162,12 @@ def direction_anovas(cells: pd.DataFrame, reference: str, correction: str = "aut
         for outcome in outcomes:
             levels = [m for m in models if outcome not in ERROR_OUTCOMES or m != reference]
             data, dropped = stats.complete_cases(sub, outcome, "model", "participant", levels)
+            if data["participant"].nunique() < MIN_CASES:
+                # Not an error: one direction may lose everyone to exclusions; say so.
+                a_rows.append({"direction": direction, "outcome": outcome,
+                               **_not_computed(data["participant"].nunique()),
+                               "models": ";".join(levels), "dropped_subjects": ";".join(dropped)})
+                continue
             res = stats.rm_anova_oneway(data, outcome, "model", "participant", correction,
                                         alpha, sphericity_alpha)
             a_rows.append({"direction": direction, "outcome": outcome, **res,
@@ -174,6 +181,13 @@ def direction_anovas(cells: pd.DataFrame, reference: str, correction: str = "aut
     posthoc = pd.concat(p_parts, ignore_index=True)[cols] if p_parts else pd.DataFrame(
         columns=cols)
     return anova, posthoc
+
+
+def _not_computed(n: int) -> dict:
+    row = {c: np.nan for c in stats.ANOVA_COLUMNS}
+    row.update(n=n, significant=False, sphericity_corrected=False,
+               F_report=f"not computed (n = {n} complete cases)")
+    return row
 
 
 def summarise_cells(cells: pd.DataFrame, outcomes: Iterable[str] = OUTCOMES) -> pd.DataFrame:

@@ -51,7 +51,9 @@ def format_mean_se(mean: float, se: float, decimals: int) -> str:
 
 
 def format_p(p: float) -> str:
-    """``< 0.001`` below one in a thousand, else three decimals."""
+    """``< 0.001`` below one in a thousand, else three decimals; a dash if not computed."""
+    if not np.isfinite(p):
+        return DASH
     return "< 0.001" if p < 0.001 else f"{p:.3f}"
 
 

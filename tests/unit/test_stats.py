@@ -8,7 +8,7 @@ from statsmodels.stats.anova import AnovaRM
 
 from stabmargin.stats import (case_ids, complete_cases, exclude_outliers, format_f,
                               mixed_anova, mixed_posthoc, pairwise_bonferroni,
-                              rm_anova_oneway, write_csv_atomic)
+                              rm_anova_oneway, run_mixed_design, write_csv_atomic)
 
 LEVELS = ["WFM", "NAr", "HTP", "CoMp"]
 
@@ -242,8 +242,27 @@ def test_outlier_rule_reports_and_removes_whole_case():
                                     {"method": "z", "k": 2.5})
     assert list(report["case"]) == ["s03|g0"]
     assert report["z"].iloc[0] > 2.5 and "s03|g0" not in set(kept["case"])
+    with pytest.warns(UserWarning, match="cannot flag"):
+        exclude_outliers(data, "y", ["strategy", "fsr"], "case", {"method": "z", "k": 3.0})
     kept_all, none = exclude_outliers(data, "y", ["strategy", "fsr"], "case", None)
     assert len(kept_all) == len(data) and none.empty
+
+
+def test_run_mixed_design_counts_both_strategy_cases_and_reports_outliers():
+    _, data = mixed_fixture((6, 6), seed=12)
+    data = data.drop(columns="case")
+    # Every sNN id occurs in both groups, i.e. is two cases; plant an outlier in s05 of g1.
+    # (k = 2: with n = 6 a cell's |z| cannot exceed 5/√6 ≈ 2.04.)
+    data.loc[(data.participant == "s05") & (data.strategy == "g1") & (data.fsr == "m2"),
+             "y"] = 50.0
+    rule = {"method": "z", "k": 2.0}
+    anova, posthoc, excluded = run_mixed_design(data, "y", "fsr", "strategy",
+                                                outlier_rule=rule)
+    assert list(excluded["case"]) == ["s05|g1"] and excluded["value"].iloc[0] == 50.0
+    assert (anova["n"] == 11).all()
+    anova_all, _, none = run_mixed_design(data, "y", "fsr", "strategy")
+    assert none.empty and (anova_all["n"] == 12).all()
+    assert set(posthoc.columns) >= {"effect", "group", "A", "B", "p_bonf"}
 
 
 def test_write_csv_atomic_leaves_no_temp(tmp_path):

@@ -99,6 +99,16 @@ def test_direction_anovas_match_statsmodels(trials):
         ["direction", "outcome"]).A.transform("size") == 3)).all()
 
 
+def test_direction_with_too_few_cases_is_reported_not_computed(trials):
+    cells = study1.cell_means(trials)
+    cells = cells[~((cells.direction == "left") & ~cells.participant.isin(["P01", "P02"]))]
+    anova, posthoc = study1.direction_anovas(cells, "WFM")
+    left = anova[anova.direction == "left"]
+    assert left["F_report"].str.startswith("not computed (n = 2").all()
+    assert not (posthoc.direction == "left").any()
+    assert anova[anova.direction == "right"]["F"].notna().all()
+
+
 def handmade_cells():
     rows = []
     for p, vals in enumerate([(0.01, 0.02, 0.04), (0.02, 0.03, 0.05), (0.03, 0.04, 0.09)]):
