@@ -85,7 +85,11 @@ def exclusion_table(trials: pd.DataFrame, manual: Iterable[Mapping] = (),
     manual list. Reasons are joined with '; '. A manual entry matching no trial is an error,
     so a typo cannot silently keep a trial in.
     """
-    per_trial = trials.groupby(["participant", "trial"], sort=True, observed=True).agg(
+    if trials["stepped"].isna().any():
+        # NaN is truthy: it would silently exclude trials, so demand the flag be known.
+        raise ValueError("trial_outcomes.stepped has missing values; it must be boolean")
+    per_trial = trials.assign(stepped=trials["stepped"].astype(bool)).groupby(
+        ["participant", "trial"], sort=True, observed=True).agg(
         stepped=("stepped", "any"), disp=("max_foot_displacement_m", "max")).reset_index()
     reasons = [[] for _ in range(len(per_trial))]
     for i, row in enumerate(per_trial.itertuples(index=False)):
@@ -94,8 +98,8 @@ def exclusion_table(trials: pd.DataFrame, manual: Iterable[Mapping] = (),
         if max_foot_displacement_m is not None and row.disp > max_foot_displacement_m:
             reasons[i].append(f"foot displacement {row.disp:.3f} m > "
                               f"{max_foot_displacement_m:.3f} m")
-    key = {(p, t): i for i, (p, t) in enumerate(zip(per_trial["participant"],
-                                                    per_trial["trial"]))}
+    key = {(str(p), str(t)): i for i, (p, t) in enumerate(zip(per_trial["participant"],
+                                                              per_trial["trial"]))}
     for entry in manual or ():
         k = (str(entry["participant"]), str(entry["trial"]))
         if k not in key:
@@ -104,6 +108,26 @@ def exclusion_table(trials: pd.DataFrame, manual: Iterable[Mapping] = (),
     return pd.DataFrame({"participant": per_trial["participant"], "trial": per_trial["trial"],
                          "excluded": [bool(r) for r in reasons],
                          "reason": ["; ".join(r) for r in reasons]})
+
+
+def manual_in_selection(manual: Iterable[Mapping], selected: pd.DataFrame,
+                        all_trials: pd.DataFrame) -> list[dict]:
+    """Manual exclusions that name a selected trial; entries naming no trial at all raise.
+
+    Lets one exclusion list serve several analyses (an entry for a large perturbation is not
+    an error in Study 1) while still catching typos.
+    """
+    def keys(df):
+        return set(zip(df["participant"].astype(str), df["trial"].astype(str)))
+    everywhere, here = keys(all_trials), keys(selected)
+    out = []
+    for entry in manual or ():
+        k = (str(entry["participant"]), str(entry["trial"]))
+        if k not in everywhere:
+            raise ValueError(f"manual exclusion {dict(entry)} matches no trial in the data")
+        if k in here:
+            out.append(dict(entry))
+    return out
 
 
 def apply_exclusions(trials: pd.DataFrame, qc: pd.DataFrame) -> pd.DataFrame:
@@ -240,7 +264,8 @@ def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
     out_dir = Path(out_dir)
     trials = select_trials(trial_outcomes, cfg["condition"], cfg["magnitude"])
     definition = _mos_peak_definition(trials)
-    qc = exclusion_table(trials, cfg["manual_exclusions"], cfg["max_foot_displacement_m"])
+    manual = manual_in_selection(cfg["manual_exclusions"], trials, trial_outcomes)
+    qc = exclusion_table(trials, manual, cfg["max_foot_displacement_m"])
     cells = cell_means(apply_exclusions(trials, qc))
     anova, posthoc = direction_anovas(cells, cfg["reference_model"], cfg["gg_correction"],
                                       cfg["alpha"], cfg["sphericity_alpha"])

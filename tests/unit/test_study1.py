@@ -68,6 +68,11 @@ def test_exclusions_have_reasons(trials):
     assert not ((kept.participant == "P02") & (kept.trial == "left_01")).any()
     with pytest.raises(ValueError, match="matches no trial"):
         study1.exclusion_table(t, [{"participant": "P99", "trial": "x", "reason": "?"}])
+    other = [{"participant": "P01", "trial": "large_01", "reason": "elsewhere"}, *manual]
+    full = pd.concat([t, t.iloc[:4].assign(trial="large_01", magnitude="large")])
+    assert study1.manual_in_selection(other, t, full) == manual
+    with pytest.raises(ValueError, match="must be boolean"):
+        study1.exclusion_table(t.assign(stepped=np.where(t.index == 0, None, False)))
 
 
 def test_cell_means_average_within_participant(trials):
