@@ -180,12 +180,15 @@ def direction_anovas(cells: pd.DataFrame, reference: str, correction: str = "aut
         ANOVAs, as in the thesis' procedure.
     """
     models = model_order(cells["model"], reference)
+    everyone = set(cells["participant"])
     a_rows, p_parts = [], []
     for direction in direction_order(cells["direction"]):
         sub = cells[cells["direction"] == direction]
         for outcome in outcomes:
             levels = [m for m in models if outcome not in ERROR_OUTCOMES or m != reference]
             data, dropped = stats.complete_cases(sub, outcome, "model", "participant", levels)
+            # Also name participants with no cell at all here (every trial excluded).
+            dropped = sorted(set(dropped) | (everyone - set(sub["participant"])))
             if data["participant"].nunique() < MIN_CASES:
                 # Not an error: one direction may lose everyone to exclusions; say so.
                 a_rows.append({"direction": direction, "outcome": outcome,
@@ -253,7 +256,8 @@ def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
     Returns
     -------
     dict
-        Output name → path: anova, posthoc, exclusions, cell_means, table_4_2_{csv,tex},
+        Output name → path: anova, posthoc, exclusions, cell_means, cell_summary (mean, SE,
+        n across participants per direction × model × outcome), table_4_2_{csv,tex},
         table_4_3_{csv,tex}, figure_4_2_{svg,pdf}, meta.
     """
     from . import study1_figures, study1_tables  # local: keeps module import light
@@ -275,7 +279,7 @@ def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
                                   alpha=cfg["alpha"])
     paths = {}
     for name, df in [("anova", anova), ("posthoc", posthoc), ("exclusions", qc),
-                     ("cell_means", cells)]:
+                     ("cell_means", cells), ("cell_summary", summarise_cells(cells))]:
         paths[name] = stats.write_csv_atomic(df, out_dir / f"{name}.csv")
     for name, table in [("table_4_2", t42), ("table_4_3", t43)]:
         paths[f"{name}_csv"] = stats.write_csv_atomic(table.csv, out_dir / f"{name}.csv")

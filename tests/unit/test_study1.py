@@ -110,6 +110,7 @@ def test_direction_with_too_few_cases_is_reported_not_computed(trials):
     anova, posthoc = study1.direction_anovas(cells, "WFM")
     left = anova[anova.direction == "left"]
     assert left["F_report"].str.startswith("not computed (n = 2").all()
+    assert (left["dropped_subjects"] == ";".join(f"P{i:02d}" for i in range(3, 9))).all()
     assert not (posthoc.direction == "left").any()
     assert anova[anova.direction == "right"]["F"].notna().all()
 
@@ -174,6 +175,7 @@ def test_run_study1_statistics_writes_everything(trials, tmp_path):
     paths = study1.run_study1_statistics(t, quiet, fractions, cfg, tmp_path / "out")
     names = sorted(p.name for p in (tmp_path / "out").iterdir())
     assert names == sorted(["anova.csv", "posthoc.csv", "exclusions.csv", "cell_means.csv",
+                            "cell_summary.csv",
                             "table_4_2.csv", "table_4_2.tex", "table_4_3.csv", "table_4_3.tex",
                             "figure_4_2.svg", "figure_4_2.pdf", "statistics_meta.json"])
     assert set(paths) >= {"anova", "figure_4_2_svg", "table_4_3_tex"}
@@ -211,3 +213,19 @@ def test_figures_write_svg_and_pdf_reproducibly(trials, tmp_path):
     first = figure_4_2(cells, posthoc, tmp_path / "a", MODELS)["a_svg"].read_bytes()
     second = figure_4_2(cells, posthoc, tmp_path / "b", MODELS)["b_svg"].read_bytes()
     assert first == second and b"<svg" in first
+
+
+def test_run_from_parquet_and_csv_files(trials, tmp_path):
+    quiet = pd.DataFrame([{"participant": p, "model": m, "com_x_m": 0.0, "com_y_m": 0.0,
+                           "com_z_m": -0.25} for p in trials.participant.unique()
+                          for m in MODELS])
+    fractions = pd.DataFrame({"model": MODELS, "segment": "pelvis",
+                              "mass_fraction": [0.142, 0.158, 0.245, 1.0]})
+    trials.to_parquet(tmp_path / "trial_outcomes.parquet")
+    quiet.to_csv(tmp_path / "quiet_com.csv", index=False)
+    fractions.to_csv(tmp_path / "fractions.csv", index=False)
+    paths = study1.run_study1_from_files(tmp_path / "trial_outcomes.parquet",
+                                         tmp_path / "quiet_com.csv", tmp_path / "fractions.csv",
+                                         {"gg_correction": "never"}, tmp_path / "out")
+    anova = pd.read_csv(paths["anova"])
+    assert not anova["sphericity_corrected"].any()
