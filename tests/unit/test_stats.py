@@ -97,6 +97,16 @@ def test_auto_policy_corrects_only_non_spherical_data():
                         correction="sometimes")
 
 
+def test_two_levels_equal_squared_paired_t():
+    wide = sample(np.eye(2), 9, 13)
+    res = rm_anova_oneway(long_from_wide(wide, LEVELS[:2]), "y", "model", "participant")
+    t = sps.ttest_rel(wide[:, 0], wide[:, 1])
+    assert res["F"] == pytest.approx(t.statistic ** 2, rel=1e-9)
+    assert res["p"] == pytest.approx(t.pvalue, rel=1e-9)
+    assert res["epsilon_gg"] == 1.0 and not res["sphericity_corrected"]
+    assert res["F_report"].startswith("F(1, 8) = ")
+
+
 def test_format_f():
     assert format_f(118.6123, 1.4512, 13.0449) == "F(1.45, 13.04) = 118.6"
     assert format_f(2.24651, 3, 27) == "F(3, 27) = 2.25"
