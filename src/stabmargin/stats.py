@@ -56,7 +56,7 @@ def format_df(value: float) -> str:
 def format_f(f_value: float, df1: float, df2: float) -> str:
     """Report string such as ``F(1.45, 13.04) = 118.6``.
 
-    F gets four significant figures at most two decimals, matching the thesis' style.
+    F gets two decimals below 100 and one above (the thesis' ``118.6``).
     """
     if not np.isfinite(f_value):
         return f"F({format_df(df1)}, {format_df(df2)}) = NaN"
@@ -89,6 +89,7 @@ def rm_anova_oneway(data: pd.DataFrame, dv: str, within: str, subject: str,
     ----------
     data : DataFrame
         Long format, one row per subject × level (cell means; duplicates are averaged).
+        Subjects missing a level are dropped (use :func:`complete_cases` to learn whom).
     dv, within, subject : str
         Column names of the outcome, the within factor and the subject identifier.
     correction : {'auto', 'always', 'never'}
@@ -105,8 +106,9 @@ def rm_anova_oneway(data: pd.DataFrame, dv: str, within: str, subject: str,
     """
     _check_policy(correction)
     data = data.groupby([subject, within], as_index=False, observed=True)[dv].mean()
+    data, _ = complete_cases(data, dv, within, subject)  # so that ``n`` is the cases used
     aov = _pg("rm_anova", data=data, dv=dv, within=within, subject=subject,
-                               correction=True, detailed=True, effsize="ng2")
+              correction=True, detailed=True, effsize="ng2")
     eff, err = aov.iloc[0], aov.iloc[1]
     f_value, df1, df2 = float(eff["F"]), float(eff["DF"]), float(err["DF"])
     eps = float(eff.get("eps", 1.0))
@@ -135,8 +137,9 @@ def pairwise_bonferroni(data: pd.DataFrame, dv: str, within: str, subject: str,
     (default: order of appearance) rather than pingouin's alphabetical order.
     """
     data = data.groupby([subject, within], as_index=False, observed=True)[dv].mean()
+    data, _ = complete_cases(data, dv, within, subject, levels)
     res = _pg("pairwise_tests", data=data, dv=dv, within=within, subject=subject,
-                                     padjust="bonf")
+              padjust="bonf")
     levels = list(levels) if levels is not None else list(pd.unique(data[within]))
     rows = []
     for _, row in res.iterrows():
@@ -306,7 +309,7 @@ def mixed_posthoc(data: pd.DataFrame, dv: str, within: str, between: str, subjec
     if sig.get(between):
         means = data.groupby([subject, between], as_index=False, observed=True)[dv].mean()
         res = _pg("pairwise_tests", data=means, dv=dv, between=between, padjust="bonf",
-                                         correction=False)
+                  correction=False)
         # pingouin leaves p_corr empty for a single comparison, where Bonferroni is a no-op.
         p_bonf = (res["p_corr"] if "p_corr" in res else res["p_unc"]).fillna(res["p_unc"])
         parts.append(pd.DataFrame({"A": res["A"], "B": res["B"], "T": res["T"],

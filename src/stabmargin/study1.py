@@ -237,7 +237,8 @@ def _mos_peak_definition(trials: pd.DataFrame) -> str:
 
 def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
                           segment_fractions: pd.DataFrame, config: Mapping | None,
-                          out_dir: str | os.PathLike) -> dict[str, Path]:
+                          out_dir: str | os.PathLike,
+                          example_trace: Mapping | None = None) -> dict[str, Path]:
     """Run all Study 1 statistics and write tables, figure 4.2 and metadata to ``out_dir``.
 
     Parameters
@@ -252,6 +253,9 @@ def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
     config : mapping or None
         Overrides of :data:`DEFAULT_CONFIG`.
     out_dir : path
+    example_trace : mapping, optional
+        ``{'series', 'window_s', 'peak_time_s'}`` as for
+        :func:`stabmargin.study1_figures.figure_4_1`; when given, figure_4_1.{svg,pdf} too.
 
     Returns
     -------
@@ -287,6 +291,10 @@ def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
     paths.update(study1_figures.figure_4_2(cells, posthoc, out_dir / "figure_4_2", models,
                                            length_unit=cfg["length_unit"],
                                            note=f"MoS_peak definition: {definition}"))
+    if example_trace is not None:
+        paths.update(study1_figures.figure_4_1(
+            example_trace["series"], example_trace["window_s"], example_trace["peak_time_s"],
+            out_dir / "figure_4_1", cfg["reference_model"], cfg["length_unit"]))
     meta = {"config": cfg, "mos_peak_definition": definition,
             "effect_size": "eta2_partial = SS_model/(SS_model+SS_error); eta2_generalised "
                            "(Bakeman 2005) = SS_model/(SS_model+SS_subject+SS_error)",

@@ -135,6 +135,7 @@ def test_complete_cases_drops_and_reports():
     kept, dropped = complete_cases(data, "y", "model", "participant")
     assert dropped == ["p00"] and "p00" not in set(kept["participant"])
     assert rm_anova_oneway(kept, "y", "model", "participant")["n"] == 5
+    assert rm_anova_oneway(data, "y", "model", "participant")["n"] == 5
 
 
 # ---------------------------------------------------------------- mixed design

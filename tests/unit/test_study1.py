@@ -172,10 +172,16 @@ def test_run_study1_statistics_writes_everything(trials, tmp_path):
     fractions = pd.DataFrame({"model": MODELS, "segment": "pelvis",
                               "mass_fraction": [0.142, 0.158, 0.245, 1.0]})
     cfg = {"manual_exclusions": [{"participant": "P01", "trial": "right_02", "reason": "x"}]}
-    paths = study1.run_study1_statistics(t, quiet, fractions, cfg, tmp_path / "out")
+    time = np.arange(0, 2.5, 0.01)
+    trace = {"series": pd.DataFrame({"frame": np.tile(np.arange(len(time)), 4),
+                                     "time_s": np.tile(time, 4),
+                                     "model": np.repeat(MODELS, len(time)),
+                                     "mos_m": np.tile(0.05 * np.cos(time), 4)}),
+             "window_s": (0.2, 2.2), "peak_time_s": {"WFM": 1.5}}
+    paths = study1.run_study1_statistics(t, quiet, fractions, cfg, tmp_path / "out", trace)
     names = sorted(p.name for p in (tmp_path / "out").iterdir())
     assert names == sorted(["anova.csv", "posthoc.csv", "exclusions.csv", "cell_means.csv",
-                            "cell_summary.csv",
+                            "cell_summary.csv", "figure_4_1.svg", "figure_4_1.pdf",
                             "table_4_2.csv", "table_4_2.tex", "table_4_3.csv", "table_4_3.tex",
                             "figure_4_2.svg", "figure_4_2.pdf", "statistics_meta.json"])
     assert set(paths) >= {"anova", "figure_4_2_svg", "table_4_3_tex"}
@@ -228,4 +234,5 @@ def test_run_from_parquet_and_csv_files(trials, tmp_path):
                                          tmp_path / "quiet_com.csv", tmp_path / "fractions.csv",
                                          {"gg_correction": "never"}, tmp_path / "out")
     anova = pd.read_csv(paths["anova"])
+    assert "figure_4_1_svg" not in paths
     assert not anova["sphericity_corrected"].any()
