@@ -10,6 +10,7 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/cohort.smk"
 include: "workflow/rules/trials.smk"
+include: "workflow/rules/study1.smk"
 include: "workflow/rules/recordings.smk"
 include: "workflow/rules/report.smk"
 

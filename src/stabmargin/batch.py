@@ -140,7 +140,7 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
         outcome = pd.DataFrame([{**ids, **r, **summary[r["model"]]} for r in rows])
     else:
         outcome = pd.DataFrame([{**ids, "model": m, **s} for m, s in summary.items()])
-    for key in ("onset_frame", "stepped"):
+    for key in ("onset_frame", "stepped", "max_foot_displacement_m"):
         outcome[key] = events.get(key)
     tables["outcomes"].append(outcome)
     gaps = kin.gaps.assign(**ids)

@@ -168,8 +168,10 @@ def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings
               "axis": name, **foot_displacement(kin, onset, stop)}
     peak_v = st.peak_velocity_index(kin.platform_velocity_m_s[:, axis], window)
     events["peak_platform_velocity_frame"] = None if peak_v is None else first + peak_v
-    max_move = max(v for k, v in events.items() if k.startswith("final_") and np.isfinite(v))
-    events["stepped"] = bool(max_move > settings.step_threshold_m)
+    final_move = max(v for k, v in events.items() if k.startswith("final_") and np.isfinite(v))
+    events["stepped"] = bool(final_move > settings.step_threshold_m)
+    events["max_foot_displacement_m"] = max(v for k, v in events.items()
+                                            if k.startswith("max_") and k.endswith("foot_displacement_m"))
     ref_mos = series[reference][f"mos_{name}"][window]
     rows = []
     for model, s in series.items():

@@ -17,8 +17,12 @@ CONFIG_HASH = config_hash(config)
 
 # User data: every bad row of either sheet is reported at once, before any job runs.
 # (A simulated cohort's sheets are written by the first rule and checked by each job.)
-if not config["dataset"]["simulated"]:
-    load_sheets(config["dataset"]["participants"], config["dataset"]["trials"], config["dataset"]["root"])
+if config["dataset"]["simulated"]:
+    HAS_PERTURBATIONS = True
+else:
+    _, _trials = load_sheets(config["dataset"]["participants"], config["dataset"]["trials"],
+                             config["dataset"]["root"])
+    HAS_PERTURBATIONS = bool((_trials["include"] & (_trials["condition"] == "perturbation")).any())
 
 
 wildcard_constraints:
@@ -34,6 +38,7 @@ def report_inputs():
     return [
         f"{RESULTS}/study1/trial_outcomes.parquet",
         f"{RESULTS}/study1/qc_summary.csv",
+        *([f"{RESULTS}/study1/anova.csv"] if HAS_PERTURBATIONS else []),
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]
 
