@@ -28,6 +28,8 @@ landmarks:
   ankle_right:    {offset: {from: RANK, toward: LANK, distance_m: 0.035}}
 trochanters: [hip_left, hip_right]   # no trochanter markers in Plug-in Gait: hip centres stand in
 xiphoid: STRN
+# lateral BoS edges for the adjusted lateral MoS (c̄ = (c − b_R)/|b_R − b_L|)
+lateral_boundary: {right: RMT5, left: LMT5}
 bos:
   left: [LHEE, LMT5, LTOE, LANK]
   right: [RHEE, RMT5, RTOE, RANK]

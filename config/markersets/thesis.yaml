@@ -28,6 +28,8 @@ landmarks:
   ankle_right:    {midpoint: [RANK, ankle_medial_right]}
 trochanters: [LGTR, RGTR]
 xiphoid: XIPH
+# lateral BoS edges for the adjusted lateral MoS (c̄ = (c − b_R)/|b_R − b_L|)
+lateral_boundary: {right: RMT5, left: LMT5}
 bos:
   left: [LHEE, LMT5, LTOE]
   right: [RHEE, RMT5, RTOE]

@@ -133,7 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _plugins():
     """Subcommands contributed by other modules (cohort, fsr, statistics, report)."""
     found = []
-    for module in ("stabmargin.cohort.cli", "stabmargin.ocp.cli", "stabmargin.study1_cli",
+    for module in ("stabmargin.cohort.cli", "stabmargin.ocp.cli", "stabmargin.study1_cli", "stabmargin.lateral_cli",
                    "stabmargin.report_cli"):
         try:
             mod = __import__(module, fromlist=["add_parser"])

@@ -43,6 +43,7 @@ class MarkerSet:
     platform: list[str] = field(default_factory=list)
     trochanters: list[str] = field(default_factory=list)
     xiphoid: str | None = None
+    lateral_boundary: dict[str, str] = field(default_factory=dict)
     description: str = ""
 
     @classmethod
@@ -50,7 +51,8 @@ class MarkerSet:
         spec = yaml.safe_load(Path(path).read_text())
         return cls(name=spec["name"], landmarks=spec["landmarks"], bos=spec.get("bos", {}),
                    platform=spec.get("platform", []), trochanters=spec.get("trochanters", []),
-                   xiphoid=spec.get("xiphoid"), description=spec.get("description", ""))
+                   xiphoid=spec.get("xiphoid"), lateral_boundary=spec.get("lateral_boundary", {}),
+                   description=spec.get("description", ""))
 
     def referenced_markers(self) -> list[str]:
         """Every physical marker label the set refers to (landmarks, BoS, platform, ...)."""
@@ -71,7 +73,8 @@ class MarkerSet:
                     walk(item)
 
         walk(list(self.landmarks.values()))
-        walk([*self.bos.values(), self.platform, self.trochanters, self.xiphoid or []])
+        walk([*self.bos.values(), self.platform, self.trochanters, self.xiphoid or [],
+              list(self.lateral_boundary.values())])
         return found
 
     def cluster_definitions(self) -> dict[str, dict]:

@@ -65,6 +65,7 @@ class Kinematics:
     gaps: pd.DataFrame
     n_filled: int
     n_dropped_by_filter: int
+    lateral_boundary: dict[str, str]  # side -> marker of the lateral BoS edge present in the file
 
 
 def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, pd.DataFrame, int, int]:
@@ -98,7 +99,8 @@ def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
             raise KeyError(f"{data.source}: no base-of-support marker of the {side} foot "
                            f"({', '.join(labels)}) is in the file")
         feet[side] = np.stack([smooth.marker(m) for m in seen], axis=1)
-    return Kinematics(smooth, resolver, platform, platform_v, feet, gaps, n_filled, n_dropped)
+    lateral = {side: m for side, m in markerset.lateral_boundary.items() if smooth.has(m)}
+    return Kinematics(smooth, resolver, platform, platform_v, feet, gaps, n_filled, n_dropped, lateral)
 
 
 def trochanteric_height(kin: Kinematics, markerset: MarkerSet) -> float:
@@ -197,7 +199,9 @@ def timeseries_table(kin: Kinematics, series: dict) -> pd.DataFrame:
               "platform_x_m": kin.platform_m[:, 0], "platform_y_m": kin.platform_m[:, 1],
               "platform_vx_m_s": kin.platform_velocity_m_s[:, 0],
               "platform_vy_m_s": kin.platform_velocity_m_s[:, 1],
-              **{k: v for k, v in series["_bos"].items()}}
+              **{k: v for k, v in series["_bos"].items()},
+              **{f"lateral_{side}_y_m": kin.data.marker(label)[:, 1]
+                 for side, label in kin.lateral_boundary.items()}}
     parts = []
     for model, s in series.items():
         if model.startswith("_"):

@@ -106,6 +106,17 @@ properties:
             participant: {type: string}
             trial: {type: string}
             reason: {type: string}
+  lateral:
+    description: Adjusted lateral MoS on the large leftward perturbations (Study 2).
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      strategy_threshold_m: {description: "A right BoS boundary that moves more than this (m, relative to the platform) within the window marks a step (ΔBoS); otherwise counterbalance (fBoS).", type: number, exclusiveMinimum: 0, default: 0.05}
+      outlier_rule:
+        description: "Outlier exclusion before the mixed ANOVAs: null (none) or {method: z, k: K} (a case with |z| > K in any cell is removed from every cell, and reported)."
+        type: [object, "null"]
+        default: null
   fsr:
     description: Feasible stability regions by direct collocation.
     type: object

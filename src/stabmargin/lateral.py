@@ -1,0 +1,134 @@
+"""Adjusted lateral margin of stability on the large leftward perturbations (Study 2).
+
+Conventions: y is + left, so the right BoS boundary b_R is the smaller y. ``c̄ = (c − b_R)/|b_R − b_L|``
+(0 over the right 5th metatarsal head, 1 over the left). Velocities are relative to the platform;
+negative = rightward. An FSR boundary is the extrapolated velocity ċ_max/ω0 (m) as a function of c̄.
+
+Scaling decision: the FSR is computed for one 1.80 m model with its own BoS width ℓ_B,model. A
+participant's boundary is that FSR's boundary expressed in BoS widths, times the participant's own
+ℓ_B — so that Hof's boundary, −c̄·ℓ_B, is exactly Hof's MoS for every body size.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
+
+#: Which FSR models are evaluated at each event (thesis chapter 6).
+EVENT_MODELS = {"P1": ["Hof", "S", "Pmid"], "P2": ["Hof", "S", "Ppeak"], "quiet": ["Hof", "S"]}
+
+
+def normalised_com(com_y_m, right_edge_y_m, left_edge_y_m):
+    """c̄ = (c − b_R)/|b_R − b_L| (dimensionless) and the BoS width ℓ_B (m)."""
+    width = np.abs(np.asarray(left_edge_y_m) - np.asarray(right_edge_y_m))
+    return (np.asarray(com_y_m) - right_edge_y_m) / width, width
+
+
+def hof_boundary(c_bar, l_b_m):
+    """Hof's FSR: ċ_max/ω0 = −c̄·ℓ_B (m): the xCoM may just reach the right boundary."""
+    return -np.asarray(c_bar) * l_b_m
+
+
+def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
+    """Boundary (m, for a BoS width ℓ_B) as a function ``f(c_bar, l_b_m)`` from a continuous FSR.
+
+    ``fsr`` has columns condition, c_bar, boundary_m, l_b_m (one ℓ_B per condition). Hof's
+    boundary needs no table. Outside the tabulated c̄ range the end segments are extended linearly.
+    """
+    if condition == "Hof":
+        return hof_boundary
+    rows = fsr[fsr["condition"] == condition].sort_values("c_bar")
+    if rows.empty:
+        raise ValueError(f"continuous FSR has no condition '{condition}' "
+                         f"(has {sorted(fsr['condition'].unique())})")
+    x = rows["c_bar"].to_numpy()
+    y = rows["boundary_m"].to_numpy() / rows["l_b_m"].to_numpy()
+
+    def f(c_bar, l_b_m):
+        c = np.asarray(c_bar, float)
+        inside = np.interp(c, x, y)
+        low = y[0] + (c - x[0]) * (y[1] - y[0]) / (x[1] - x[0])
+        high = y[-1] + (c - x[-1]) * (y[-1] - y[-2]) / (x[-1] - x[-2])
+        return np.where(c < x[0], low, np.where(c > x[-1], high, inside)) * l_b_m
+
+    return f
+
+
+def adjusted_mos(c_bar, com_velocity_m_s, omega0_rad_s: float, boundary_m):
+    """ξ = ω0⁻¹ċ − ċ_max(c̄)/ω0 (m): zero on the boundary, positive inside the stable region."""
+    return np.asarray(com_velocity_m_s) / omega0_rad_s - np.asarray(boundary_m)
+
+
+def platform_events(platform_velocity_m_s: np.ndarray, onset: int) -> dict[str, int]:
+    """P1: the platform speed first reaches half its peak; P2: the peak speed (sample indices)."""
+    speed = np.abs(np.nan_to_num(platform_velocity_m_s[onset:], nan=0.0))
+    p2 = int(np.argmax(speed))
+    p1 = int(np.flatnonzero(speed[:p2 + 1] >= 0.5 * speed[p2])[0])
+    return {"P1": onset + p1, "P2": onset + p2}
+
+
+def classify_strategy(right_edge_rel_y_m: np.ndarray, onset: int, stop: int,
+                      threshold_m: float, rate_hz: float) -> dict:
+    """fBoS (counterbalance: the right BoS boundary stays put) or ΔBoS (a step moves it).
+
+    ``right_edge_rel_y_m`` is the right boundary relative to the platform. Evidence returned:
+    the largest displacement (m) of the boundary from its pre-onset position within
+    [onset, stop) and when it first exceeded the threshold (s after onset).
+    """
+    ref = np.nanmean(right_edge_rel_y_m[max(onset - 10, 0):onset + 1])
+    moved = np.abs(right_edge_rel_y_m[onset:stop] - ref)
+    over = np.flatnonzero(moved > threshold_m)
+    return {"strategy": "dBoS" if over.size else "fBoS",
+            "right_boundary_max_displacement_m": float(np.nanmax(moved)),
+            "boundary_change_time_s": float(over[0] / rate_hz) if over.size else np.nan}
+
+
+def trial_mos_rows(ts: pd.DataFrame, fsr: pd.DataFrame, omega0_rad_s: float, onset_frame: int,
+                   window_s: float, threshold_m: float, ids: dict) -> tuple[list[dict], dict]:
+    """ξ at P1 and P2 with each FSR model for one large-left trial (WFM time series)."""
+    ts = ts.sort_values("frame")
+    frame = ts["frame"].to_numpy()
+    rate = 1.0 / np.median(np.diff(ts["time_s"].to_numpy()))
+    onset = int(np.searchsorted(frame, onset_frame))
+    stop = min(onset + int(round(window_s * rate)) + 1, len(frame))
+    platform_y = ts["platform_y_m"].to_numpy()
+    right, left = ts["lateral_right_y_m"].to_numpy(), ts["lateral_left_y_m"].to_numpy()
+    qc = {**ids, **classify_strategy(right - platform_y, onset, stop, threshold_m, rate)}
+    events = platform_events(ts["platform_vy_m_s"].to_numpy(), onset)
+    rows = []
+    for event, i in events.items():
+        c_bar, l_b = normalised_com(ts["com_y_m"].iloc[i], right[i], left[i])
+        v = ts["com_vy_rel_m_s"].iloc[i]
+        qc[f"{event}_frame"] = int(frame[i])
+        for model in EVENT_MODELS[event]:
+            bound = boundary_function(fsr, model)(c_bar, l_b)
+            rows.append({**ids, "strategy": qc["strategy"], "event": event, "fsr_model": model,
+                         "frame": int(frame[i]), "c_bar": float(c_bar), "l_b_m": float(l_b),
+                         "xcom_velocity_m": float(v / omega0_rad_s), "boundary_m": float(bound),
+                         "mos_cm": 100 * float(adjusted_mos(c_bar, v, omega0_rad_s, bound))})
+    return rows, qc
+
+
+def quiet_mos_rows(ts: pd.DataFrame, fsr: pd.DataFrame, omega0_rad_s: float, ids: dict) -> list[dict]:
+    """ξ from the 10-s means of c and ċ of a quiet-stance trial, with Hof and S."""
+    c_bar, l_b = normalised_com(ts["com_y_m"].mean(), ts["lateral_right_y_m"].mean(),
+                                ts["lateral_left_y_m"].mean())
+    v = ts["com_vy_rel_m_s"].mean()
+    rows = []
+    for model in EVENT_MODELS["quiet"]:
+        bound = boundary_function(fsr, model)(c_bar, l_b)
+        rows.append({**ids, "strategy": "quiet", "event": "quiet", "fsr_model": model,
+                     "frame": -1, "c_bar": float(c_bar), "l_b_m": float(l_b),
+                     "xcom_velocity_m": float(v / omega0_rad_s), "boundary_m": float(bound),
+                     "mos_cm": 100 * float(adjusted_mos(c_bar, v, omega0_rad_s, bound))})
+    return rows
+
+
+def summary_table(mos: pd.DataFrame) -> pd.DataFrame:
+    """Table 6.3 style: mean ± SD of ξ (cm) per event, strategy and FSR model, with n trials."""
+    g = mos.groupby(["event", "strategy", "fsr_model"])["mos_cm"]
+    out = g.agg(n="count", mean_cm="mean", sd_cm="std").reset_index()
+    out["mean_sd_cm"] = [f"{m:.1f} ± {s:.1f}" if np.isfinite(s) else f"{m:.1f}"
+                         for m, s in zip(out["mean_cm"], out["sd_cm"])]
+    return out

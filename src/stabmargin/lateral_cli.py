@@ -1,0 +1,126 @@
+"""`lateral` subcommand: adjusted lateral MoS of the large leftward trials, mixed ANOVAs, Table 6.3,
+phase-space figures (Figures 6.4/6.6 style)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import lateral
+
+STRATEGY_COLOURS = {"fBoS": "#1f77b4", "dBoS": "#d62728", "quiet": "#2ca02c"}
+MODEL_STYLES = {"Hof": ("k", "--"), "S": ("#1f77b4", "-"), "Pmid": ("#ff7f0e", "-"), "Ppeak": ("#9467bd", "-")}
+
+
+def lateral_tables(results: Path, fsr: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """ξ rows (trial × event × FSR model) and the per-trial strategy QC of the whole cohort."""
+    qc = pd.read_parquet(results / "study1" / "qc.parquet")
+    threshold = cfg["lateral"]["strategy_threshold_m"]
+    rows, decisions = [], []
+    for pid, trials in qc.groupby("participant"):
+        ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
+                                 filters=[("model", "==", "WFM")])
+        for t in trials.itertuples():
+            ids = {"participant": pid, "trial": t.trial}
+            ts = ts_all[ts_all["trial"] == t.trial]
+            if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
+                r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
+                                              float(t.cfg_window_s), threshold, ids)
+                rows += r
+                decisions.append(d)
+            elif t.condition == "quiet":
+                rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids)
+    return pd.DataFrame(rows), pd.DataFrame(decisions)
+
+
+def event_anovas(mos: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Mixed ANOVA per perturbation event (within FSR model, between strategy); quiet: within only."""
+    from . import stats
+
+    st, lat = cfg["statistics"], cfg["lateral"]
+    anovas, posthocs, excluded = [], [], []
+    for event, data in mos.groupby("event"):
+        if event == "quiet":
+            cell = data.groupby(["participant", "fsr_model"], as_index=False)["mos_cm"].mean()
+            res = stats.rm_anova_oneway(cell, "mos_cm", "fsr_model", "participant",
+                                        correction=st["sphericity_correction"], alpha=st["alpha"])
+            anovas.append(pd.DataFrame([{"event": event, "effect": "fsr_model", **res}]))
+            continue
+        if data["strategy"].nunique() < 2:
+            anovas.append(pd.DataFrame([{"event": event, "effect": "not computed",
+                                         "note": f"one strategy only: {data['strategy'].unique()}"}]))
+            continue
+        a, p, x = stats.run_mixed_design(data, "mos_cm", "fsr_model", "strategy",
+                                         outlier_rule=lat["outlier_rule"],
+                                         correction=st["sphericity_correction"], alpha=st["alpha"])
+        anovas.append(a.assign(event=event))
+        posthocs.append(p.assign(event=event))
+        excluded.append(x.assign(event=event))
+    cat = lambda parts: pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()  # noqa: E731
+    return cat(anovas), cat(posthocs), cat(excluded)
+
+
+def phase_figure(mos: pd.DataFrame, fsr: pd.DataFrame, event: str, base: Path) -> None:
+    """FSR boundaries and every trial's state at one event, in BoS widths (SVG and PDF)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    c = np.linspace(0, 1, 101)
+    for model in lateral.EVENT_MODELS[event]:
+        colour, style = MODEL_STYLES[model]
+        ax.plot(c, lateral.boundary_function(fsr, model)(c, 1.0), style, color=colour, label=f"{model} FSR")
+    states = mos[(mos["event"] == event) & (mos["fsr_model"] == "Hof")]
+    for strategy, g in states.groupby("strategy"):
+        ax.scatter(g["c_bar"], g["xcom_velocity_m"] / g["l_b_m"], s=18, color=STRATEGY_COLOURS.get(strategy),
+                   label=f"{strategy} trials (n={len(g)})", zorder=3)
+    ax.axhline(0, color="0.7", lw=0.6)
+    ax.set_xlabel("c̄ (CoM position in BoS widths from the right boundary)")
+    ax.set_ylabel("ċ / (ω0 ℓ_B)  (negative = rightward)")
+    ax.set_title(f"States at {event} against the FSR boundaries")
+    ax.legend(fontsize=7, frameon=False)
+    fig.tight_layout()
+    for suffix in (".svg", ".pdf"):
+        fig.savefig(base.with_suffix(suffix), metadata={"Date": None} if suffix == ".svg" else {"CreationDate": None})
+    plt.close(fig)
+
+
+def cmd_lateral(args) -> None:
+    """Adjusted lateral MoS (Hof, S, Pmid, Ppeak) at P1, P2 and quiet stance; strategy per trial;
+    mixed ANOVAs with Greenhouse–Geisser correction and Bonferroni post hoc; Table 6.3; figures."""
+    from .config import load_config
+    from .stats import write_csv_atomic
+
+    cfg = load_config(args.config)
+    results = Path(cfg["results_dir"])
+    out = results / "lateral"
+    fsr = pd.read_csv(args.fsr)
+    mos, decisions = lateral_tables(results, fsr, cfg)
+    if mos.empty:
+        raise ValueError("no large leftward perturbation or quiet trial to analyse")
+    anova, posthoc, excluded = event_anovas(mos, cfg)
+    table = lateral.summary_table(mos)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, df in {"mos": mos, "strategy_qc": decisions, "anova": anova, "posthoc": posthoc,
+                     "outliers": excluded, "table_6_3": table}.items():
+        write_csv_atomic(df, out / f"{name}.csv")
+    (out / "table_6_3.tex").write_text(table.pivot_table(index=["event", "strategy"], columns="fsr_model",
+                                                         values="mean_sd_cm", aggfunc="first").to_latex())
+    for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
+        phase_figure(mos, fsr, event, out / name)
+    (out / "lateral_meta.json").write_text(json.dumps({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
+                                                       "outlier_rule": cfg["lateral"]["outlier_rule"],
+                                                       "fsr": str(args.fsr)}, indent=2))
+    print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("lateral", help="adjusted lateral MoS, strategies and mixed ANOVAs",
+                       description=cmd_lateral.__doc__)
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    p.add_argument("--fsr", required=True, help="continuous FSR CSV (condition, c_bar, boundary_m, l_b_m)")
+    p.set_defaults(func=cmd_lateral)

@@ -1,0 +1,75 @@
+import numpy as np
+import pandas as pd
+import pytest
+
+from stabmargin.lateral import (adjusted_mos, boundary_function, classify_strategy, hof_boundary,
+                                normalised_com, platform_events)
+from stabmargin.preprocessing import central_difference
+
+
+def square_wave_velocity(a_m_s2=2.9, v_peak_m_s=0.87, rate_hz=100.0, pre_s=1.0, total_s=3.0):
+    """Exact platform velocity of a square-wave acceleration (accelerate, then decelerate)."""
+    t = np.arange(0, total_s, 1 / rate_hz)
+    t_acc = v_peak_m_s / a_m_s2
+    tau = t - pre_s
+    v = np.where(tau < 0, 0.0, np.where(tau < t_acc, a_m_s2 * tau,
+                 np.where(tau < 2 * t_acc, v_peak_m_s - a_m_s2 * (tau - t_acc), 0.0)))
+    return t, v, int(round(pre_s * rate_hz)), t_acc
+
+
+def test_xi_is_zero_on_the_boundary_and_positive_inside():
+    fsr = pd.DataFrame({"condition": "S", "c_bar": np.linspace(0, 1, 101),
+                        "boundary_m": -0.05 - 0.6 * np.linspace(0, 1, 101), "l_b_m": 0.443})
+    f = boundary_function(fsr, "S")
+    omega0 = 2.74
+    for c_bar in (0.0, 0.37, 0.5, 1.0):
+        bound = f(c_bar, 0.443)
+        on_boundary = bound * omega0
+        assert adjusted_mos(c_bar, on_boundary, omega0, bound) == pytest.approx(0.0, abs=1e-15)
+        assert adjusted_mos(c_bar, on_boundary + 0.01, omega0, bound) > 0   # slower rightward: stable
+        assert adjusted_mos(c_bar, on_boundary - 0.01, omega0, bound) < 0
+
+
+def test_boundary_scales_with_the_participants_bos_width():
+    fsr = pd.DataFrame({"condition": "S", "c_bar": [0.0, 0.5, 1.0], "boundary_m": [-0.1, -0.3, -0.5],
+                        "l_b_m": 0.5})
+    f = boundary_function(fsr, "S")
+    assert f(0.5, 0.5) == pytest.approx(-0.3) and f(0.5, 0.25) == pytest.approx(-0.15)
+    assert f(1.2, 0.5) == pytest.approx(-0.58)  # linear extension of the end segment
+    with pytest.raises(ValueError, match="no condition 'Pmid'"):
+        boundary_function(fsr, "Pmid")
+
+
+@pytest.mark.parametrize("c_bar", [0.0, 0.25, 0.8, 1.0])
+def test_hof_with_zero_velocity_gives_c_bar_times_bos_width(c_bar):
+    l_b = 0.41
+    xi = adjusted_mos(c_bar, 0.0, 3.0, hof_boundary(c_bar, l_b))
+    assert xi == pytest.approx(c_bar * l_b, abs=1e-15)
+
+
+def test_normalised_com_is_zero_and_one_over_the_edges():
+    c_bar, width = normalised_com(np.array([-0.2, 0.2, 0.0]), -0.2, 0.2)
+    np.testing.assert_allclose(c_bar, [0.0, 1.0, 0.5])
+    assert width == pytest.approx(0.4)
+
+
+def test_p1_and_p2_on_a_synthetic_waveform():
+    rate = 100.0
+    t, v_true, onset, t_acc = square_wave_velocity(rate_hz=rate)
+    # velocity from positions by the pipeline's own central difference
+    x = np.cumsum(v_true) / rate
+    v = central_difference(x, rate)
+    events = platform_events(v, onset)
+    p1_true = onset + int(np.ceil(0.5 * t_acc * rate))   # first sample at or past half the peak
+    p2_true = onset + int(round(t_acc * rate))
+    assert abs(events["P1"] - p1_true) <= 1 and abs(events["P2"] - p2_true) <= 1
+
+
+def test_strategy_from_the_right_boundary():
+    still = np.full(300, -0.2) + np.random.default_rng(1).normal(0, 0.001, 300)
+    step = still.copy()
+    step[150:] -= np.linspace(0, 0.25, 150)
+    assert classify_strategy(still, 100, 300, 0.05, 100.0)["strategy"] == "fBoS"
+    decision = classify_strategy(step, 100, 300, 0.05, 100.0)
+    assert decision["strategy"] == "dBoS" and decision["right_boundary_max_displacement_m"] > 0.2
+    assert 0.5 < decision["boundary_change_time_s"] < 2.0
