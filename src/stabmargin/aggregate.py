@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from .atomic import write_csv_atomic
 from .batch import write_tables
 
 #: per-participant table -> study table name
@@ -22,7 +23,7 @@ def aggregate(participant_dirs: list[str | Path], out_dir: Path) -> dict[str, pd
     summaries = {"qc_summary": qc_summary(tables["qc"]),
                  "mos_peak_summary": mos_peak_summary(tables["trial_outcomes"])}
     for name, df in summaries.items():
-        write_csv(df, out_dir / f"{name}.csv")
+        write_csv_atomic(df, out_dir / f"{name}.csv")
     return tables
 
 
@@ -42,9 +43,3 @@ def mos_peak_summary(outcomes: pd.DataFrame) -> pd.DataFrame:
         return pd.DataFrame(columns=[*cols, "n_trials", "mos_peak_mean_m", "mos_peak_sd_m"])
     g = outcomes.dropna(subset=["mos_peak_m"]).groupby(cols)["mos_peak_m"]
     return g.agg(n_trials="count", mos_peak_mean_m="mean", mos_peak_sd_m="std").reset_index()
-
-
-def write_csv(df: pd.DataFrame, path: Path) -> None:
-    tmp = path.with_name(path.name + ".part")
-    df.to_csv(tmp, index=False)
-    tmp.replace(path)

@@ -1,7 +1,6 @@
 """Process every trial of one participant in one job, writing nothing until all succeeded."""
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -9,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from .anthropometry import SegmentModel
+from .atomic import write_all_or_nothing
 from .io import C3DReadError, MarkerData, read_c3d
 from .landmarks import MarkerSet, MarkerSetError, calibrate_clusters
 from .trial import (TrialSettings, kinematics, model_series, perturbation_outcomes,
@@ -167,25 +167,6 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
 
 
 def write_tables(tables: dict[str, pd.DataFrame], paths: dict[str, str | Path]) -> None:
-    """Write each table to its Parquet path, all-or-nothing (temporary names, then renames)."""
-    staged = []
-    try:
-        for key, path in paths.items():
-            path = Path(path)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_name(path.name + ".part")
-            tables[key].to_parquet(tmp, index=False)
-            staged.append((tmp, path))
-    except Exception:
-        for tmp, _ in staged:
-            tmp.unlink(missing_ok=True)
-        raise
-    for tmp, path in staged:
-        tmp.replace(path)
-
-
-def write_json(obj: dict, path: str | Path) -> None:
-    path = Path(path)
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_text(json.dumps(obj, indent=2, default=str))
-    tmp.replace(path)
+    """Write each table to its Parquet path, all-or-nothing."""
+    write_all_or_nothing({Path(path): (lambda tmp, df=tables[key]: df.to_parquet(tmp, index=False))
+                          for key, path in paths.items()})

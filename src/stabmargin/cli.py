@@ -46,9 +46,8 @@ def cmd_inspect(args) -> None:
               f"{len(d.labels)} points, units {d.meta['units_in_file']}, {len(gaps)} gaps")
 
 
-def cmd_process(args) -> None:
-    """Run the per-trial chain on every included trial of one participant."""
-    from .batch import process_participant, write_tables
+def _participant(args):
+    """Validated config, the participant's sheet row and its trials (every sheet row checked)."""
     from .sheets import load_sheets
 
     cfg = _config(args)
@@ -57,7 +56,14 @@ def cmd_process(args) -> None:
     row = people[people["participant"] == args.participant]
     if row.empty:
         raise ValueError(f"participant '{args.participant}' is not in {cfg['dataset']['participants']}")
-    tables = process_participant(cfg, row.iloc[0], trials[trials["participant"] == args.participant])
+    return cfg, row.iloc[0], trials[trials["participant"] == args.participant]
+
+
+def cmd_process(args) -> None:
+    """Run the per-trial chain on every included trial of one participant."""
+    from .batch import process_participant, write_tables
+
+    tables = process_participant(*_participant(args))
     out = Path(args.out_dir)
     write_tables(tables, {k: out / f"{k}.parquet" for k in tables})
     print(f"{args.participant}: {tables['qc'].shape[0]} trials processed -> {out}")
@@ -65,17 +71,9 @@ def cmd_process(args) -> None:
 
 def cmd_record(args) -> None:
     """Write one rerun recording (.rrd) per trial of one participant."""
-    from .sheets import load_sheets
     from .trial_recordings import record_participant
 
-    cfg = _config(args)
-    people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
-                                 cfg["dataset"]["root"])
-    row = people[people["participant"] == args.participant]
-    if row.empty:
-        raise ValueError(f"participant '{args.participant}' is not in {cfg['dataset']['participants']}")
-    written = record_participant(cfg, row.iloc[0], trials[trials["participant"] == args.participant],
-                                 args.out_dir)
+    written = record_participant(*_participant(args), args.out_dir)
     print(f"{args.participant}: {len(written)} recordings -> {args.out_dir}")
 
 

@@ -2,7 +2,6 @@
 phase-space figures (Figures 6.4/6.6 style)."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -93,7 +92,7 @@ def cmd_lateral(args) -> None:
     """Adjusted lateral MoS (Hof, S, Pmid, Ppeak) at P1, P2 and quiet stance; strategy per trial;
     mixed ANOVAs with Greenhouse–Geisser correction and Bonferroni post hoc; Table 6.3; figures."""
     from .config import load_config
-    from .stats import write_csv_atomic
+    from .atomic import write_csv_atomic, write_json_atomic, write_text_atomic
 
     cfg = load_config(args.config)
     results = Path(cfg["results_dir"])
@@ -108,13 +107,14 @@ def cmd_lateral(args) -> None:
     for name, df in {"mos": mos, "strategy_qc": decisions, "anova": anova, "posthoc": posthoc,
                      "outliers": excluded, "table_6_3": table}.items():
         write_csv_atomic(df, out / f"{name}.csv")
-    (out / "table_6_3.tex").write_text(table.pivot_table(index=["event", "strategy"], columns="fsr_model",
-                                                         values="mean_sd_cm", aggfunc="first").to_latex())
+    write_text_atomic(table.pivot_table(index=["event", "strategy"], columns="fsr_model",
+                                        values="mean_sd_cm", aggfunc="first").to_latex(),
+                      out / "table_6_3.tex")
     for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
         phase_figure(mos, fsr, event, out / name)
-    (out / "lateral_meta.json").write_text(json.dumps({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
-                                                       "outlier_rule": cfg["lateral"]["outlier_rule"],
-                                                       "fsr": str(args.fsr)}, indent=2))
+    write_json_atomic({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
+                       "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr)},
+                      out / "lateral_meta.json")
     print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
 
 

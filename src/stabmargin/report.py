@@ -20,6 +20,7 @@ import pandas as pd
 import yaml
 
 from .anthropometry import SegmentModel
+from .atomic import write_text_atomic
 from .config import config_hash
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
@@ -177,8 +178,4 @@ def build_report(cfg: dict, results_dir: str | Path, reports_dir: str | Path,
         sections=_collect(results, out), recordings=_recordings(out, out),
         provenance=provenance(cfg, input_files or []),
         config_yaml=yaml.safe_dump(cfg, sort_keys=False))
-    index = out / "index.html"
-    tmp = index.with_name("index.html.part")
-    tmp.write_text(page)
-    tmp.replace(index)
-    return index
+    return write_text_atomic(page, out / "index.html")

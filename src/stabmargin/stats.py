@@ -11,15 +11,14 @@ what SPSS reports) and generalised eta squared (``eta2_generalised``, Bakeman 20
 """
 from __future__ import annotations
 
-import os
-import tempfile
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy import stats as sps
 from scipy.linalg import helmert
+
+from .atomic import write_csv_atomic, write_text_atomic  # noqa: F401 (re-exported)
 
 GG_POLICIES = ("auto", "always", "never")
 
@@ -345,26 +344,3 @@ def run_mixed_design(data: pd.DataFrame, dv: str, within: str, between: str,
                         sphericity_alpha, ss_type)
     posthoc = mixed_posthoc(kept, dv, within, between, "case", anova, alpha)
     return anova, posthoc, excluded
-
-
-def write_csv_atomic(df: pd.DataFrame, path: str | os.PathLike, **kwargs) -> Path:
-    """Write a CSV via a temporary file in the same directory and an atomic rename.
-
-    A reader (or Snakemake) never sees a half-written file.
-    """
-    return write_text_atomic(df.to_csv(index=False, **kwargs), path)
-
-
-def write_text_atomic(text: str, path: str | os.PathLike) -> Path:
-    """Write text atomically (temporary file in the target directory, then ``os.replace``)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path

@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .batch import prepare_participant, write_json
+from .atomic import write_json_atomic
+from .batch import prepare_participant
 from .recording import bos_convex_hull
 from .recording_trial import write_trial_recording
 from .trial import model_series
@@ -57,5 +58,5 @@ def record_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame,
     index = [{"participant": part.pid, "trial": r.trial, "condition": r.condition,
               "direction": r.direction, "file": f"{r.trial}.rrd"}
              for r in part.trials.itertuples() if r.condition != "static"]
-    write_json({"recordings": index}, out_dir / "index.json")
+    write_json_atomic({"recordings": index}, out_dir / "index.json")
     return written

@@ -6,7 +6,7 @@ from stabmargin.anthropometry import SegmentModel
 from stabmargin.batch import process_participant
 from stabmargin.com import variant_coms
 from stabmargin.io import read_c3d
-from stabmargin.landmarks import LandmarkResolver, MarkerSet
+from stabmargin.landmarks import MarkerSet
 from stabmargin.sheets import load_sheets
 from stabmargin.stability import extrapolated_com, margin_of_stability
 from stabmargin.trial import TrialSettings, kinematics, model_series

@@ -4,10 +4,8 @@ import shutil
 import subprocess
 import tempfile
 from html.parser import HTMLParser
-from pathlib import Path
 from urllib.parse import unquote, urlparse
 
-import pytest
 import yaml
 
 from stabmargin.anthropometry import SegmentModel

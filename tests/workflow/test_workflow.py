@@ -1,13 +1,9 @@
 """The Snakemake workflow: lint, dry run, a small end-to-end run, and bad input."""
-import os
 import re
-import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pandas as pd
-import pytest
 
 from stabmargin.recording import verify_rrd
 
