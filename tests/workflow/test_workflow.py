@@ -35,6 +35,9 @@ def test_plugin_gait_example_end_to_end(pig_run):
     recordings = workdir / "reports/plugin_gait/recordings"
     assert sorted(p.name for p in (recordings / "PYCGM01").glob("*.rrd")) == ["static.rrd", "walk.rrd"]
     verify_rrd(recordings / "BTK01" / "walk.rrd")
+    # Snakemake's own report works on the run
+    snakemake(workdir, "--configfile", "config/config.plugin_gait.yaml", "--report", "smk-report.html")
+    assert (workdir / "smk-report.html").stat().st_size > 10_000
     # a second run has nothing to do
     assert "Nothing to be done" in snakemake(workdir, "-n", "--configfile",
                                              "config/config.plugin_gait.yaml").stdout + \

@@ -42,7 +42,11 @@ rule aggregate_study1:
         expand(f"{RESULTS}/study1/participants/{{participant}}/outcomes.parquet", participant=PARTICIPANTS),
     output:
         multiext(f"{RESULTS}/study1/", "trial_outcomes.parquet", "qc.parquet", "gaps.parquet",
-                 "quiet_com.parquet", "qc_summary.csv", "mos_peak_summary.csv"),
+                 "quiet_com.parquet"),
+        qc_summary=report(f"{RESULTS}/study1/qc_summary.csv", caption="../report/qc_summary.rst",
+                          category="Quality control"),
+        mos_peak=report(f"{RESULTS}/study1/mos_peak_summary.csv", caption="../report/mos_peak_summary.rst",
+                        category="Study 1"),
     conda:
         "../envs/stabmargin.yaml"
     log:
