@@ -85,8 +85,10 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"ℓ = {sta['leg_factor_ap']:g} × trochanteric height (anteroposterior) and "
         f"{sta['leg_factor_ml']:g} × trochanteric height (mediolateral). The base of support was bounded by "
         "the extreme foot markers along the analysed axis; MoS = min(b_max − χ, χ − b_min).",
-        f"Perturbation onset was detected where the platform speed exceeded {sta['onset_threshold_m_s']:g} m/s, "
-        f"traced back to {sta['onset_baseline_fraction']:g} of that threshold; the analysis window was "
+        f"Perturbation onset: the platform was taken to move once its speed exceeded "
+        f"{sta['onset_threshold_m_s']:g} m/s, and the onset was the zero crossing of a line fitted to its "
+        f"speed between {sta['onset_fit_fractions'][0]:g} and {sta['onset_fit_fractions'][1]:g} of the first "
+        f"peak (constant-acceleration rise); the analysis window was "
         f"{sta['window_s']:g} s from onset. MoS_peak definitions reported: "
         f"{', '.join(sta['mos_peak_definitions'])}; statistics used "
         f"{cfg['statistics']['mos_peak_definition']}.",

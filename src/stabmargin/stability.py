@@ -40,22 +40,31 @@ def margin_of_stability(xcom_m: np.ndarray, b_min: np.ndarray, b_max: np.ndarray
 
 
 def detect_onset(platform_velocity_m_s: np.ndarray, threshold_m_s: float,
-                 baseline_fraction: float = 0.1) -> int | None:
-    """Index of the perturbation onset from the platform speed along the perturbation axis.
+                 fit_fractions: tuple[float, float] = (0.25, 0.7)) -> int | None:
+    """Index of the perturbation onset from the platform velocity along the perturbation axis.
 
-    The first sample whose speed exceeds ``threshold_m_s`` marks the motion; the onset is traced
-    back from there to the last sample whose speed is below ``baseline_fraction × threshold``,
-    so that the reported frame does not lag the start of the acceleration by the time the
-    platform needs to reach the threshold. Returns None if the platform never moves.
+    The platform is taken to move once its speed exceeds ``threshold_m_s``. Because the platform
+    accelerates at a constant rate (square-wave acceleration) and a zero-lag low-pass filter
+    leaves a linear ramp unchanged away from its corners, the onset is found by fitting a line to
+    the rising speed between ``fit_fractions`` of the first peak and extrapolating it to zero
+    speed; the filter-rounded corner near the onset (and the threshold's delay) do not bias it.
+    If the rise has too few samples for a fit, the threshold crossing is returned.
+    Returns None if the platform never moves.
     """
     speed = np.abs(np.nan_to_num(platform_velocity_m_s, nan=0.0))
     above = np.flatnonzero(speed > threshold_m_s)
     if above.size == 0:
         return None
-    i = int(above[0])
-    while i > 0 and speed[i - 1] > baseline_fraction * threshold_m_s and speed[i - 1] < speed[i]:
-        i -= 1
-    return i
+    start = int(above[0])
+    falling = np.flatnonzero(np.diff(speed[start:]) < 0)
+    peak = start + (int(falling[0]) if falling.size else len(speed) - 1 - start)
+    low, high = fit_fractions[0] * speed[peak], fit_fractions[1] * speed[peak]
+    rise = np.arange(start, peak + 1)
+    rise = rise[(speed[rise] >= low) & (speed[rise] <= high)]
+    if rise.size < 3:
+        return start
+    slope, intercept = np.polyfit(rise, speed[rise], 1)
+    return int(np.clip(round(-intercept / slope), 0, start)) if slope > 0 else start
 
 
 def mos_peak_index(xcom_rel_m: np.ndarray, platform_sign: float, window: slice) -> int | None:

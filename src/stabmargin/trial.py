@@ -26,7 +26,7 @@ class TrialSettings:
     leg_factor_ap: float = 1.24
     leg_factor_ml: float = 1.34
     onset_threshold_m_s: float = 0.02
-    onset_baseline_fraction: float = 0.1
+    onset_fit_fractions: tuple[float, float] = (0.25, 0.7)
     window_s: float = 2.0
     mos_peak_definitions: tuple[str, ...] = ("xcom_extreme", "peak_platform_velocity")
     step_threshold_m: float = 0.05
@@ -42,7 +42,7 @@ class TrialSettings:
             leg_factor_ap=sta.get("leg_factor_ap", cls.leg_factor_ap),
             leg_factor_ml=sta.get("leg_factor_ml", cls.leg_factor_ml),
             onset_threshold_m_s=sta.get("onset_threshold_m_s", cls.onset_threshold_m_s),
-            onset_baseline_fraction=sta.get("onset_baseline_fraction", cls.onset_baseline_fraction),
+            onset_fit_fractions=tuple(sta.get("onset_fit_fractions", cls.onset_fit_fractions)),
             window_s=sta.get("window_s", cls.window_s),
             mos_peak_definitions=tuple(sta.get("mos_peak_definitions", cls.mos_peak_definitions)),
             step_threshold_m=sta.get("step_threshold_m", cls.step_threshold_m))
@@ -50,6 +50,7 @@ class TrialSettings:
     def columns(self) -> dict:
         d = asdict(self)
         d["mos_peak_definitions"] = ",".join(self.mos_peak_definitions)
+        d["onset_fit_fractions"] = ",".join(map(str, self.onset_fit_fractions))
         return {f"cfg_{k}": v for k, v in d.items()}
 
 
@@ -159,7 +160,7 @@ def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings
     name = st.AXIS_NAMES[axis]
     rate, first = kin.data.rate_hz, kin.data.first_frame
     onset = st.detect_onset(kin.platform_velocity_m_s[:, axis], settings.onset_threshold_m_s,
-                            settings.onset_baseline_fraction)
+                            settings.onset_fit_fractions)
     if onset is None:
         raise ValueError(f"{kin.data.source}: no perturbation onset found — the platform speed "
                          f"never exceeds {settings.onset_threshold_m_s} m/s")

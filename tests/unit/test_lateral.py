@@ -73,3 +73,17 @@ def test_strategy_from_the_right_boundary():
     decision = classify_strategy(step, 100, 300, 0.05, 100.0)
     assert decision["strategy"] == "dBoS" and decision["right_boundary_max_displacement_m"] > 0.2
     assert 0.5 < decision["boundary_change_time_s"] < 2.0
+
+
+@pytest.mark.parametrize("a_m_s2, v_peak_m_s", [(0.73, 0.22), (1.0, 0.30), (0.96, 0.29), (2.9, 0.87)])
+def test_onset_of_a_filtered_square_wave_platform(a_m_s2, v_peak_m_s):
+    """The platform markers go through the 6 Hz filter too: the onset is still found to a frame."""
+    from stabmargin.preprocessing import lowpass
+    from stabmargin.stability import detect_onset
+
+    rate = 100.0
+    _, v_true, onset_true, _ = square_wave_velocity(a_m_s2, v_peak_m_s, rate, pre_s=1.03, total_s=4.0)
+    x = np.concatenate([[0.0], np.cumsum((v_true[1:] + v_true[:-1]) / 2) / rate])
+    x_filtered, _ = lowpass(x + np.random.default_rng(0).normal(0, 2e-4, x.size), 6.0, rate)
+    onset = detect_onset(central_difference(x_filtered, rate), 0.02)
+    assert abs(onset - onset_true) <= 1

@@ -77,7 +77,13 @@ properties:
       leg_factor_ap: {description: "Pendulum length ℓ as a multiple of trochanteric height, anteroposterior.", type: number, default: 1.24}
       leg_factor_ml: {description: "Pendulum length ℓ as a multiple of trochanteric height, mediolateral.", type: number, default: 1.34}
       onset_threshold_m_s: {description: Platform speed that marks a perturbation (m/s)., type: number, exclusiveMinimum: 0, default: 0.02}
-      onset_baseline_fraction: {description: The onset is traced back to where the speed falls below this fraction of the threshold., type: number, minimum: 0, maximum: 1, default: 0.1}
+      onset_fit_fractions:
+        description: "The onset is the zero crossing of a line fitted to the platform speed between these fractions of its first peak (the constant-acceleration rise)."
+        type: array
+        items: {type: number, minimum: 0, maximum: 1}
+        minItems: 2
+        maxItems: 2
+        default: [0.25, 0.7]
       window_s: {description: Analysis window from onset (s)., type: number, exclusiveMinimum: 0, default: 2.0}
       mos_peak_definitions:
         description: "MoS_peak definitions to report: xcom_extreme (xCoM's largest displacement opposite to the platform motion; the default and first) and peak_platform_velocity (MoS at peak platform velocity)."
