@@ -157,6 +157,8 @@ def write_c3d(path: str | Path, points_m: np.ndarray, labels: list[str], rate_hz
     c3d["data"]["points"] = data
     c3d["data"]["meta_points"]["residuals"] = residuals
     c3d["header"]["points"]["first_frame"] = first_frame - 1
-    tmp = path.with_name(path.name + ".part")
+    # ezc3d appends ".c3d" to a name that does not end with it, so the temporary file must
+    # end with ".c3d" itself; the leading dot keeps it out of "*.c3d" globs.
+    tmp = path.with_name(f".{path.stem}.part.c3d")
     c3d.write(str(tmp))
     tmp.replace(path)

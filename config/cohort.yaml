@@ -1,0 +1,91 @@
+# Simulated cohort (issue 3): generator parameters. SIMULATED DATA — not the thesis' recordings.
+# Every random quantity is drawn from numpy Generators seeded from `seed` via SeedSequence
+# (one child per participant, one grandchild per trial), so a participant's files do not depend
+# on how many participants are generated.
+seed: 20180434
+n_participants: 10
+rate_hz: 100.0
+sim_dt_s: 0.002                  # integration step (500 Hz controller)
+burn_in_s: 1.5                   # simulated, not recorded (settles the quiet-stance sway)
+durations_s: {static: 2.5, quiet: 10.0, perturbation: 4.6}
+pre_onset_s: {min: 0.9, max: 1.2}   # quiet stance before onset (onset snapped to a frame)
+repeats: 4                       # trials per direction and magnitude
+# Study 1 small perturbations and the Study 2 large leftward one (Δx m, peak v m/s, a m/s²).
+perturbations:
+  small:
+    forward:  {displacement_m: 0.07, velocity_mps: 0.22, accel_mps2: 0.73}
+    backward: {displacement_m: 0.09, velocity_mps: 0.30, accel_mps2: 1.00}
+    left:     {displacement_m: 0.09, velocity_mps: 0.29, accel_mps2: 0.96}
+    right:    {displacement_m: 0.09, velocity_mps: 0.29, accel_mps2: 0.96}
+  large:
+    left:     {displacement_m: 0.26, velocity_mps: 0.87, accel_mps2: 2.90}
+anthropometry:                   # thesis cohort: 5 F / 5 M, 22.5 ± 1.78 y
+  sexes: [F, M, F, M, F, M, F, M, F, M]
+  age_y: {mean: 22.5, sd: 1.78}
+  height_m: {F: {mean: 1.65, sd: 0.06}, M: {mean: 1.77, sd: 0.06}}
+  bmi: {mean: 24.6, sd: 2.5}
+  stance_width_extra_m: {min: 0.02, max: 0.07}   # ankle separation beyond hip-centre width
+controller:
+  delay_s: {mean: 0.10, sd: 0.010}               # sensorimotor delay, per participant
+  delay_trial_jitter_s: 0.006
+  sagittal:
+    lean_rad: {mean: 0.028, sd: 0.008}           # forward lean of the legs at equilibrium
+    ankle_kp_mgh: 1.1                            # delayed PD, in units of m g h_com
+    ankle_kd_mgh_s: 0.30
+    ankle_kpas_mgh: 0.30                         # intrinsic (undelayed) stiffness
+    ankle_bpas_nms: 10.0
+    hip_kp_mgd: 0.3                              # in units of m_HAT g d_HAT
+    hip_kd_mgd_s: 0.10
+    hip_kpas_mgd: 2.0
+    hip_bpas_nms: 30.0
+    noise_nm: {ankle: 1.6, hip: 0.8}             # Ornstein-Uhlenbeck disturbance torques
+    noise_tau_s: 0.25
+  frontal:
+    ankle_kp_mgh: 0.6
+    ankle_kd_mgh_s: 0.2
+    ankle_kpas_mgh: 0.2
+    hip_kp_mgh: 0.2
+    hip_kd_mgh_s: 0.05
+    hip_kpas_mgh: 0.4
+    lumbar_kp_mgd: 1.0
+    lumbar_kd_mgd_s: 0.2
+    lumbar_kpas_mgd: 2.0
+    bpas_nms: {ankle: 10.0, hip: 80.0, lumbar: 30.0}
+    noise_nm: 0.8
+    noise_tau_s: 0.25
+    counterbalance:
+      stiffness_nm_per_rad: {r_hip: 600.0, lumbar: 400.0, l_hip: 300.0}
+      damping_nms: {r_hip: 40.0, lumbar: 30.0, l_hip: 20.0}
+      ankle_k_nm_per_m: 700.0                    # delayed xCoM feedback at the stance ankle
+      ankle_d_nms: 50.0
+      trunk_gain_rad_per_m: 2.0                  # posture shift per metre of xCoM error
+      leg_gain_rad_per_m: 2.0
+      hip_max_nm_per_kg: 1.29                    # thesis Table 6.1 (abduction)
+    step:
+      capacity_m: {min: 0.115, max: 0.150}       # xCoM beyond the foot edge tolerated before stepping
+      margin_m: 0.08                             # landing point beyond the xCoM
+      swing_time_s: 0.30
+      swing_lift_m: 0.06                         # swing-leg shortening (knee flexion)
+      kp_nm_per_rad: 300.0
+      kd_nms: 30.0
+    baumgarte_per_s: 30.0
+arms:
+  natural_hz: 1.2                                # closed-loop shoulder response
+  damping_ratio: 0.7
+  flex_gain_rad_per_mps: 0.9                     # flexion per m/s of delayed CoM velocity (AP)
+  abd_gain_rad_per_mps: 0.8                      # abduction per m/s of ML CoM velocity
+  elbow_rad: {mean: 0.25, sd: 0.05}
+artefacts:
+  noise_sd_m: 0.0006                             # per axis (≈1 mm 3-D)
+  wobble:                                        # soft tissue as damped oscillators
+    natural_hz: {min: 7.0, max: 14.0}
+    damping_ratio: 0.35
+    gain: {min: 1.0, max: 3.0}                   # × the rigid response to segment acceleration
+    drift_sd_m: 0.0015                           # slow skin sliding (band-limited)
+    drift_tau_s: 0.5
+  gaps:
+    per_trial: 3.0                               # Poisson mean of occlusions per motion trial
+    length_frames: {median: 5, sigma: 0.6}       # log-normal
+    long_probability: 0.2                        # per trial: one occlusion longer than the limit
+    long_frames: {min: 12, max: 35}
+    fill_limit_frames: 10                        # the pipeline's default (0.1 s at 100 Hz)
