@@ -75,8 +75,8 @@ class SquareWave:
         a, t1, t2 = self.accel_mps2, self.ramp_s, self.ramp_s + self.cruise_s
         acc = np.clip(tau, 0, t1)
         dec = np.clip(tau - t2, 0, t1)
-        cruise = np.clip(tau - t1, 0, None)
-        return 0.5 * a * acc ** 2 + a * t1 * cruise - 0.5 * a * dec ** 2
+        after_ramp = np.clip(tau - t1, 0, t2)     # time since peak velocity, up to the stop
+        return 0.5 * a * acc ** 2 + a * t1 * after_ramp - 0.5 * a * dec ** 2
 
 
 def platform_motion(wave: SquareWave | None, direction: str | None, t: np.ndarray

@@ -1,0 +1,65 @@
+"""The planar models: conservation of energy when undamped and unactuated, and agreement with
+the textbook double pendulum."""
+import numpy as np
+import pytest
+
+from stabmargin.anthropometry import SegmentModel
+from stabmargin.cohort.body import Body
+from stabmargin.cohort.chain import Chain, accelerations, point, point_jacobian, rk4_step
+from stabmargin.cohort.generate import DEFAULT_SEGMENTS
+from stabmargin.cohort.models import frontal_chain, frontal_rest_angles, sagittal_chain
+
+MODEL = SegmentModel.from_yaml(DEFAULT_SEGMENTS)
+BODY = Body(1.71, 72.4, 0.22)
+
+
+def _integrate(deriv, q, qd, dt=1e-3, steps=3000):
+    for _ in range(steps):
+        q, qd, _ = rk4_step(deriv, q, qd, dt)
+    return q, qd
+
+
+def test_sagittal_double_pendulum_conserves_energy():
+    chain = sagittal_chain([BODY, BODY], MODEL)
+    q = np.array([[0.3, -0.5], [2.0, 1.0]])        # large swings, one through the bottom
+    qd = np.array([[0.0, 2.0], [1.0, -1.0]])
+    e0 = chain.energy(q, qd)
+    f = lambda q_, v_: accelerations(chain.mass_matrix(q_), chain.bias_forces(q_, v_, np.zeros(2)))
+    q1, qd1 = _integrate(f, q, qd)
+    assert np.abs(q1 - q).max() > 0.5              # it really moved
+    assert np.allclose(chain.energy(q1, qd1), e0, rtol=0, atol=1e-6 * np.abs(e0).max())
+
+
+def test_frontal_closed_chain_conserves_energy():
+    chain, amp = frontal_chain([BODY], MODEL)
+    q = frontal_rest_angles(BODY)[None] + np.array([[0.05, 0.0, 0.1, 0.05]])
+    pin = np.stack(point(amp, q), axis=1)
+    jac, _ = point_jacobian(amp, q, np.zeros_like(q))
+    # initial velocity compatible with the constraint (null space of J)
+    qd = np.linalg.svd(jac[0])[2][-1][None] * 0.8
+    on = np.array([True])
+
+    def f(q_, v_):
+        j, jdq = point_jacobian(amp, q_, v_)
+        gamma = -jdq                      # no Baumgarte term: it would do work
+        return accelerations(chain.mass_matrix(q_), chain.bias_forces(q_, v_, np.zeros(1)), j, gamma, on)
+    e0 = chain.energy(q, qd)
+    q1, qd1 = _integrate(f, q, qd, dt=5e-4, steps=1200)
+    assert np.abs(q1 - q).max() > 0.2
+    assert np.abs(np.stack(point(amp, q1), 1) - pin).max() < 1e-5
+    assert chain.energy(q1, qd1)[0] == pytest.approx(e0[0], abs=1e-4 * abs(e0[0]))
+
+
+def test_mass_matrix_matches_textbook_double_pendulum():
+    m1, m2, l1, c1, c2, i1, i2 = 3.0, 2.0, 0.9, 0.4, 0.3, 0.2, 0.1
+    chain = Chain(np.array([[m1, m2]]), np.array([[i1, i2]]),
+                  np.array([[[c1, 0], [l1, c2]]], complex), np.eye(2))
+    q = np.array([[0.4, -0.3]])
+    m = chain.mass_matrix(q)[0]
+    assert m[0, 0] == pytest.approx(i1 + m1 * c1 ** 2 + m2 * l1 ** 2)
+    assert m[0, 1] == pytest.approx(m2 * l1 * c2 * np.cos(q[0, 0] - q[0, 1]))
+    assert m[1, 1] == pytest.approx(i2 + m2 * c2 ** 2)
+    # gravity of an inverted double pendulum tips it further: bias = +g·(...)·sin
+    g = chain.bias_forces(q, np.zeros_like(q), np.zeros(1))[0]
+    assert g[0] == pytest.approx(9.81 * (m1 * c1 + m2 * l1) * np.sin(0.4))
+    assert g[1] == pytest.approx(9.81 * m2 * c2 * np.sin(-0.3))
