@@ -38,6 +38,7 @@ class Trial:
     magnitude: str = ""
     n_frames: int = 0
     onset_frame: int = 0           # 1-based C3D frame of the first frame of acceleration
+    capacity_m: float = 0.0        # counterbalance capacity in this trial (participant + jitter)
     wave: SquareWave | None = None
     rng: np.random.Generator | None = None
 
@@ -99,5 +100,7 @@ def build(cfg: dict, n_participants: int | None = None) -> tuple[list[Participan
                 w = cfg["perturbations"][magnitude][direction]
                 trial.wave = SquareWave(w["accel_mps2"], w["velocity_mps"], w["displacement_m"],
                                         onset_s=(trial.onset_frame - 1) / rate)
+            jitter = cfg["controller"]["frontal"]["step"]["capacity_trial_sd_m"]
+            trial.capacity_m = person.params["capacity_m"] + float(rng.normal(0.0, jitter))
             trials.append(trial)
     return people, trials

@@ -80,7 +80,7 @@ def _frontal_gains(ch: Chain, q0, trials, delay, cfg):
         "cb_trunk": full(cb["trunk_gain_rad_per_m"]), "cb_leg": full(cb["leg_gain_rad_per_m"]),
         "hip_max": cb["hip_max_nm_per_kg"] * mass,
         "foot_width": np.array([tr.participant.body.length("foot_width") for tr in trials]),
-        "capacity": np.array([tr.participant.params["capacity_m"] for tr in trials]),
+        "capacity": np.array([tr.capacity_m for tr in trials]),
         "step_margin": full(st["margin_m"]), "swing_time": full(st["swing_time_s"]),
         "swing_lift": full(st["swing_lift_m"]), "kp_swing": full(st["kp_nm_per_rad"]),
         "kd_swing": full(st["kd_nms"]), "baum": full(c["baumgarte_per_s"])}

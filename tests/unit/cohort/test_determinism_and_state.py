@@ -1,0 +1,55 @@
+"""Same seed, same bytes; the stepping decision follows the simulated state."""
+from __future__ import annotations
+
+import copy
+import hashlib
+
+import numpy as np
+
+from stabmargin.anthropometry import SegmentModel
+from stabmargin.cohort.design import build
+from stabmargin.cohort.generate import DEFAULT_SEGMENTS, generate
+from stabmargin.cohort.simulate import simulate
+
+
+def _small(cfg):
+    cfg = copy.deepcopy(cfg)
+    cfg["repeats"] = 1
+    cfg["durations_s"] = {"static": 2.0, "quiet": 2.0, "perturbation": 4.0}
+    cfg["burn_in_s"] = 0.5
+    return cfg
+
+
+def _digests(folder):
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_same_seed_gives_byte_identical_files(tmp_path, cohort_cfg):
+    cfg = _small(cohort_cfg)
+    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
+    for folder, seed in ((a, cfg["seed"]), (b, cfg["seed"]), (c, cfg["seed"] + 1)):
+        generate(folder, dict(cfg, seed=seed), n_participants=1, log=lambda *x: None)
+    da, db, dc = _digests(a), _digests(b), _digests(c)
+    assert len(da) == 2 + 2 + 7 + 7 and da == db   # sheets, truth sheets, C3D, parquet
+    assert not any(name.startswith(".") or name.endswith(".part") for name in da)
+    assert da["P01/P01_quiet.c3d"] != dc["P01/P01_quiet.c3d"]
+
+
+def test_step_decision_follows_the_simulated_state(cohort_cfg):
+    """With the capacity far above or below what the perturbation demands, every large trial
+    counterbalances or steps; with the default the outcome tracks each trial's xCoM."""
+    cfg = _small(cohort_cfg)
+    model = SegmentModel.from_yaml(DEFAULT_SEGMENTS)
+    _, trials = build(cfg, 2)
+    large = [t for t in trials if t.magnitude == "large"]
+    small = [t for t in trials if t.direction == "right"]
+    for t, cap in zip(large, (0.0, 1.0)):
+        t.capacity_m = cap
+    out = simulate(large + small, model, cfg)
+    assert out[0]["events"]["decision"] >= 0 and out[0]["events"]["touchdown"] > out[0]["events"]["decision"]
+    assert out[1]["events"]["liftoff"] >= 0 and out[1]["events"]["decision"] < 0
+    assert out[1]["xcom_beyond_edge_m"] > 0.05       # counterbalanced beyond Hof's boundary
+    for o in out[2:]:                                # small perturbations: fixed BoS, no lift-off
+        assert o["events"]["liftoff"] < 0
+    assert np.isfinite(out[0]["phi"]).all() and np.abs(out[0]["phi"][:, 2]).max() < 0.8
