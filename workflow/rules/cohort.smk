@@ -14,7 +14,6 @@ if config["dataset"]["simulated"]:
             seed=config["cohort"]["seed"],
             n=config["cohort"]["n_participants"],
             parameters=config["cohort"]["parameters"],
-        threads: 2
         shell:
-            "python -m stabmargin cohort generate --out-dir {params.out_dir} --seed {params.seed} "
-            "--participants {params.n} --parameters {params.parameters} --jobs {threads} > {log} 2>&1"
+            "python -m stabmargin cohort --out {params.out_dir} --seed {params.seed} "
+            "--participants {params.n} --config {params.parameters} > {log} 2>&1"

@@ -1,0 +1,62 @@
+"""The trial chain against the simulated cohort's ground truth (issues 2, 3 and 6)."""
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from stabmargin.batch import process_participant
+from stabmargin.config import validate_config
+from stabmargin.sheets import load_sheets
+
+N_PARTICIPANTS = 2
+
+
+@pytest.fixture(scope="session")
+def cohort(root, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cohort")
+    subprocess.run([sys.executable, "-m", "stabmargin", "cohort", "--out", str(out),
+                    "--seed", "2018", "--participants", str(N_PARTICIPANTS),
+                    "--config", str(root / "config/cohort.yaml")], check=True, cwd=root)
+    return out
+
+
+@pytest.fixture(scope="session")
+def processed(root, cohort):
+    cfg = validate_config({"markerset": str(root / "config/markersets/thesis.yaml"),
+                           "segment_model": str(root / "config/segment_models/winter_variants.yaml")})
+    people, trials = load_sheets(cohort / "participants.tsv", cohort / "trials.tsv")
+    return {p.participant: process_participant(cfg, pd.Series(p._asdict()), trials[trials.participant == p.participant])
+            for p in people.itertuples()}
+
+
+def test_wfm_com_within_5_mm_rms_of_the_truth_on_every_trial(cohort, processed):
+    worst = []
+    for pid, tables in processed.items():
+        ts = tables["timeseries"]
+        for trial, g in ts[ts["model"] == "WFM"].groupby("trial"):
+            truth = pd.read_parquet(cohort / "truth" / f"{pid}_{trial}.parquet")
+            merged = g.merge(truth, on="frame", suffixes=("", "_true"))
+            est = merged[["com_x_m", "com_y_m", "com_z_m"]].to_numpy()
+            true = merged[["com_x_m_true", "com_y_m_true", "com_z_m_true"]].to_numpy()
+            ok = ~np.isnan(est).any(axis=1)
+            assert ok.mean() > 0.9, f"{pid}/{trial}: CoM missing on {100 * (1 - ok.mean()):.0f}% of frames"
+            rms_mm = 1000 * np.sqrt(np.mean(np.sum((est[ok] - true[ok]) ** 2, axis=1)))
+            worst.append((rms_mm, pid, trial))
+    worst.sort(reverse=True)
+    print(f"\nWFM CoM vs truth: worst RMS {worst[0][0]:.2f} mm ({worst[0][1]}/{worst[0][2]}), "
+          f"median {np.median([w[0] for w in worst]):.2f} mm over {len(worst)} trials")
+    assert worst[0][0] < 5.0
+
+
+def test_detected_onset_within_two_frames_of_the_truth(cohort, processed):
+    truth = pd.read_csv(cohort / "truth" / "trials_truth.tsv", sep="\t", dtype={"participant": str})
+    errors = []
+    for pid, tables in processed.items():
+        qc = tables["qc"][tables["qc"]["condition"] == "perturbation"]
+        merged = qc.merge(truth, on=["participant", "trial"], suffixes=("", "_true"))
+        assert len(merged) == len(qc) > 0
+        errors += list(merged["onset_frame"] - merged["onset_frame_true"])
+    print(f"\nonset error (frames): {pd.Series(errors).value_counts().sort_index().to_dict()}")
+    assert max(abs(e) for e in errors) <= 2
