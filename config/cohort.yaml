@@ -41,17 +41,17 @@ controller:
     noise_nm: {ankle: 1.6, hip: 0.8}             # Ornstein-Uhlenbeck disturbance torques
     noise_tau_s: 0.25
   frontal:
-    ankle_kp_mgh: 0.6
+    ankle_kp_mgh: 0.45
     ankle_kd_mgh_s: 0.2
     ankle_kpas_mgh: 0.2
-    hip_kp_mgh: 0.2
+    hip_kp_mgh: 0.1
     hip_kd_mgh_s: 0.05
     hip_kpas_mgh: 0.4
     lumbar_kp_mgd: 1.0
     lumbar_kd_mgd_s: 0.2
     lumbar_kpas_mgd: 2.0
     bpas_nms: {ankle: 10.0, hip: 80.0, lumbar: 30.0}
-    noise_nm: 0.8
+    noise_nm: {ankle: 5.0, hip: 1.5, lumbar: 1.0}   # per joint, Ornstein-Uhlenbeck
     noise_tau_s: 0.25
     counterbalance:
       stiffness_nm_per_rad: {r_hip: 600.0, lumbar: 400.0, l_hip: 300.0}
@@ -67,6 +67,8 @@ controller:
       margin_m: 0.08                             # landing point beyond the xCoM
       swing_time_s: 0.30
       swing_lift_m: 0.06                         # swing-leg shortening (knee flexion)
+      cross_forward_m: 0.10                      # 3-D mapping: swing foot passes in front
+      land_forward_m: 0.06                       # and lands this far ahead of the stance ankle
       kp_nm_per_rad: 300.0
       kd_nms: 30.0
     baumgarte_per_s: 30.0
@@ -81,8 +83,8 @@ artefacts:
   wobble:                                        # soft tissue as damped oscillators
     natural_hz: {min: 7.0, max: 14.0}
     damping_ratio: 0.35
-    gain: {min: 1.0, max: 3.0}                   # × the rigid response to segment acceleration
-    drift_sd_m: 0.0015                           # slow skin sliding (band-limited)
+    gain: {min: 2.0, max: 5.0}                   # × the rigid response to segment acceleration
+    drift_sd_m: 0.0020                           # slow skin sliding (band-limited)
     drift_tau_s: 0.5
   gaps:
     per_trial: 3.0                               # Poisson mean of occlusions per motion trial

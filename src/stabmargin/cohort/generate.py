@@ -42,7 +42,8 @@ def load_config(path: str | Path = DEFAULT_CONFIG, **overrides) -> dict:
     return cfg
 
 
-def _left_ankle(body, sim: dict, theta_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _left_ankle(body, sim: dict, theta_leg: np.ndarray, step_cfg: dict
+                ) -> tuple[np.ndarray, np.ndarray]:
     """Left ankle (n, 3) in the platform frame and the left-foot contact flags (n,)."""
     contact = np.isin(sim["mode"], (DS, LANDED))
     y, z = sim["ankle"][:, 0].copy(), np.clip(sim["ankle"][:, 1], 0.0, None)
@@ -52,14 +53,26 @@ def _left_ankle(body, sim: dict, theta_leg: np.ndarray) -> tuple[np.ndarray, np.
         y[s:stop], z[s:stop] = y[s], 0.0
     ha, half = body.length("ankle_height"), 0.5 * body.stance_width_m
     c, s_ = np.cos(theta_leg), np.sin(theta_leg)
-    ankle = np.stack([z * s_, -half + y, ha + z * c], axis=1)
+    ankle = np.stack([z * s_ + _crossover_forward(sim, step_cfg, len(y)), -half + y, ha + z * c], 1)
     return ankle, contact
 
 
-def _pose(trial: Trial, sim: dict, arms=None) -> tuple[Pose, np.ndarray]:
+def _crossover_forward(sim: dict, step_cfg: dict, n: int) -> np.ndarray:
+    """Forward (x) excursion of a crossover step's foot, which passes in front of the stance
+    leg: the planar frontal model has no AP axis, so the 3-D mapping adds it along the swing
+    (smooth in swing progress, mid-swing bump plus a landing offset), in metres."""
+    dec, td = sim["events"]["decision"], sim["events"]["touchdown"]
+    if dec < 0 or td <= dec:
+        return np.zeros(n)
+    prog = np.clip((np.arange(n) - dec) / (td - dec), 0.0, 1.0)
+    smooth = prog * prog * (3 - 2 * prog)
+    return step_cfg["land_forward_m"] * smooth + step_cfg["cross_forward_m"] * np.sin(np.pi * prog)
+
+
+def _pose(trial: Trial, sim: dict, cfg: dict, arms=None) -> tuple[Pose, np.ndarray]:
     body, p = trial.participant.body, trial.participant.params
     n = trial.n_frames
-    ankle, contact = _left_ankle(body, sim, sim["theta"][:, 0])
+    ankle, contact = _left_ankle(body, sim, sim["theta"][:, 0], cfg["controller"]["frontal"]["step"])
     zero = np.zeros(n)
     flex, abd = arms if arms else ({"left": zero, "right": zero}, {"left": zero + 0.05,
                                                                    "right": zero + 0.05})
@@ -81,7 +94,7 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
     t = np.arange(trial.n_frames) / rate
     plat = platform_motion(trial.wave, trial.direction or None, t)
     static = trial.condition == "static"
-    pose, contact = _pose(trial, sim)
+    pose, contact = _pose(trial, sim, cfg)
     lms, _ = compose(trial.participant.body, pose, plat["pos"], static=static)
     com, _ = _truth_com(model, lms)
     vel = np.gradient(com[:, :2], axis=0) * rate - plat["vel"]
@@ -89,7 +102,7 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
               for s in ("left", "right")}
     arm_com = 0.5 * trial.participant.body.length("upper_arm")
     arms = arm_angles(vel, sh_acc, cfg["arms"], rate, sim["delay_frames"] + 2, arm_com)
-    pose, contact = _pose(trial, sim, arms)
+    pose, contact = _pose(trial, sim, cfg, arms)
     lms, pts = compose(trial.participant.body, pose, plat["pos"], static=static)
     com, seg = _truth_com(model, lms)
     return {"t": t, "landmarks": lms, "markers": pts, "com": com, "seg": seg,

@@ -108,8 +108,9 @@ def simulate(trials: list[Trial], model: SegmentModel, cfg: dict) -> list[dict]:
     cs, cf = cfg["controller"]["sagittal"], cfg["controller"]["frontal"]
     sd_s = np.array([cs["noise_nm"]["ankle"], cs["noise_nm"]["hip"]])
     noise_s = np.stack([_ou_torques(tr.rng, n_steps, sd_s, cs["noise_tau_s"], dt) for tr in trials])
-    noise_f = np.stack([_ou_torques(tr.rng, n_steps, np.full(5, cf["noise_nm"]), cf["noise_tau_s"], dt)
-                        for tr in trials])
+    nf = cf["noise_nm"]
+    sd_f = np.array([nf["ankle"], nf["hip"], nf["lumbar"], nf["hip"], nf["ankle"]])
+    noise_f = np.stack([_ou_torques(tr.rng, n_steps, sd_f, cf["noise_tau_s"], dt) for tr in trials])
     rs = simulate_sagittal(sag, acc[..., 0], noise_s, _sagittal_gains(sag, trials, delay, cfg),
                            dt, decim, burn)
     rf = simulate_frontal(fr, amp, q0, acc[..., 1], noise_f, _frontal_gains(fr, q0, trials, delay, cfg),
