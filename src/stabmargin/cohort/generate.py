@@ -110,7 +110,16 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
 
 
 def truth_frame(kin: dict) -> pd.DataFrame:
-    """Per-frame ground truth table of one trial."""
+    """Per-frame ground truth table of one trial.
+
+    Columns: ``frame`` (1-based C3D frame), ``time_s``, ``com_{x,y,z}_m`` (WFM whole-body CoM
+    of the skeleton's true joint centres, renormalised Winter fractions), ``seg_<segment>_
+    {x,y,z}_m`` for the 13 segments, ``platform_{x,y}_m`` (exact waveform), ``bos_{ap,ml}_
+    {min,max}_m`` and ``left_foot_contact``. The true BoS edges are the extremes of the
+    noise-free heel/5th-metatarsal/toe markers of the feet *on the platform* (a swinging or
+    lifted foot is not support), so they differ from the pipeline's all-markers BoS while the
+    left foot is in the air.
+    """
     n = len(kin["t"])
     cols = {"frame": np.arange(1, n + 1), "time_s": kin["t"]}
     for i, ax in enumerate("xyz"):
@@ -130,7 +139,15 @@ def truth_frame(kin: dict) -> pd.DataFrame:
 
 
 def trial_truth_row(trial: Trial, sim: dict, cfg: dict) -> dict:
-    """Row of trials_truth.tsv: onset, strategy and step events as 1-based C3D frames."""
+    """Row of trials_truth.tsv: onset, strategy and step events as 1-based C3D frames.
+
+    ``strategy``: ``dbos`` when the model decided to step (crossover of the left leg),
+    ``fbos`` when the left foot was unloaded (counterbalance on the right foot) without a step,
+    ``none`` otherwise. ``step_onset_frame`` is the first frame of the swing (the decision);
+    extra columns: ``liftoff_frame`` (left foot leaves), ``touchdown_frame`` (it lands again,
+    after the step or the counterbalance), ``xcom_beyond_edge_m`` (largest excursion of the
+    extrapolated CoM beyond the right foot's lateral edge while on one foot, up to a decision).
+    """
     ev = sim["events"]
     stepped = ev["decision"] >= 0
     strategy = "dbos" if stepped else ("fbos" if ev["liftoff"] >= 0 else "none")

@@ -27,13 +27,18 @@ def _digests(folder):
 
 def test_same_seed_gives_byte_identical_files(tmp_path, cohort_cfg):
     cfg = _small(cohort_cfg)
-    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
-    for folder, seed in ((a, cfg["seed"]), (b, cfg["seed"]), (c, cfg["seed"] + 1)):
-        generate(folder, dict(cfg, seed=seed), n_participants=1, log=lambda *x: None)
-    da, db, dc = _digests(a), _digests(b), _digests(c)
-    assert len(da) == 2 + 2 + 7 + 7 and da == db   # sheets, truth sheets, C3D, parquet
+    runs = {"a": (cfg["seed"], 1), "b": (cfg["seed"], 1), "two": (cfg["seed"], 2),
+            "other": (cfg["seed"] + 1, 1)}
+    digests = {}
+    for name, (seed, n) in runs.items():
+        generate(tmp_path / name, dict(cfg, seed=seed), n_participants=n, log=lambda *x: None)
+        digests[name] = _digests(tmp_path / name)
+    da = digests["a"]
+    assert len(da) == 2 + 2 + 7 + 7 and da == digests["b"]   # sheets, truth sheets, C3D, parquet
     assert not any(name.startswith(".") or name.endswith(".part") for name in da)
-    assert da["P01/P01_quiet.c3d"] != dc["P01/P01_quiet.c3d"]
+    # a participant's files do not depend on how many participants are generated
+    assert all(digests["two"][k] == v for k, v in da.items() if k.startswith(("P01", "truth/P01")))
+    assert da["P01/P01_quiet.c3d"] != digests["other"]["P01/P01_quiet.c3d"]
 
 
 def test_step_decision_follows_the_simulated_state(cohort_cfg):
