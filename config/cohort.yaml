@@ -62,8 +62,8 @@ controller:
       leg_gain_rad_per_m: 2.0
       hip_max_nm_per_kg: 1.29                    # thesis Table 6.1 (abduction)
     step:
-      capacity_m: {min: 0.125, max: 0.155}       # xCoM beyond the foot edge tolerated before stepping
-      capacity_trial_sd_m: 0.005                 # trial-to-trial variation of that threshold
+      capacity_m: {min: 0.120, max: 0.146}       # xCoM beyond the foot edge tolerated before stepping
+      capacity_trial_sd_m: 0.007                 # trial-to-trial variation of that threshold
       margin_m: 0.08                             # landing point beyond the xCoM
       swing_time_s: 0.30
       swing_lift_m: 0.06                         # swing-leg shortening (knee flexion)
