@@ -42,7 +42,8 @@ def load_config(path: str | Path = DEFAULT_CONFIG, **overrides) -> dict:
     return cfg
 
 
-def _left_ankle(body, sim: dict, theta_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _left_ankle(body, sim: dict, theta_leg: np.ndarray, step_cfg: dict
+                ) -> tuple[np.ndarray, np.ndarray]:
     """Left ankle (n, 3) in the platform frame and the left-foot contact flags (n,)."""
     contact = np.isin(sim["mode"], (DS, LANDED))
     y, z = sim["ankle"][:, 0].copy(), np.clip(sim["ankle"][:, 1], 0.0, None)
@@ -52,14 +53,26 @@ def _left_ankle(body, sim: dict, theta_leg: np.ndarray) -> tuple[np.ndarray, np.
         y[s:stop], z[s:stop] = y[s], 0.0
     ha, half = body.length("ankle_height"), 0.5 * body.stance_width_m
     c, s_ = np.cos(theta_leg), np.sin(theta_leg)
-    ankle = np.stack([z * s_, -half + y, ha + z * c], axis=1)
+    ankle = np.stack([z * s_ + _crossover_forward(sim, step_cfg, len(y)), -half + y, ha + z * c], 1)
     return ankle, contact
 
 
-def _pose(trial: Trial, sim: dict, arms=None) -> tuple[Pose, np.ndarray]:
+def _crossover_forward(sim: dict, step_cfg: dict, n: int) -> np.ndarray:
+    """Forward (x) excursion of a crossover step's foot, which passes in front of the stance
+    leg: the planar frontal model has no AP axis, so the 3-D mapping adds it along the swing
+    (smooth in swing progress, mid-swing bump plus a landing offset), in metres."""
+    dec, td = sim["events"]["decision"], sim["events"]["touchdown"]
+    if dec < 0 or td <= dec:
+        return np.zeros(n)
+    prog = np.clip((np.arange(n) - dec) / (td - dec), 0.0, 1.0)
+    smooth = prog * prog * (3 - 2 * prog)
+    return step_cfg["land_forward_m"] * smooth + step_cfg["cross_forward_m"] * np.sin(np.pi * prog)
+
+
+def _pose(trial: Trial, sim: dict, cfg: dict, arms=None) -> tuple[Pose, np.ndarray]:
     body, p = trial.participant.body, trial.participant.params
     n = trial.n_frames
-    ankle, contact = _left_ankle(body, sim, sim["theta"][:, 0])
+    ankle, contact = _left_ankle(body, sim, sim["theta"][:, 0], cfg["controller"]["frontal"]["step"])
     zero = np.zeros(n)
     flex, abd = arms if arms else ({"left": zero, "right": zero}, {"left": zero + 0.05,
                                                                    "right": zero + 0.05})
@@ -81,7 +94,7 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
     t = np.arange(trial.n_frames) / rate
     plat = platform_motion(trial.wave, trial.direction or None, t)
     static = trial.condition == "static"
-    pose, contact = _pose(trial, sim)
+    pose, contact = _pose(trial, sim, cfg)
     lms, _ = compose(trial.participant.body, pose, plat["pos"], static=static)
     com, _ = _truth_com(model, lms)
     vel = np.gradient(com[:, :2], axis=0) * rate - plat["vel"]
@@ -89,7 +102,7 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
               for s in ("left", "right")}
     arm_com = 0.5 * trial.participant.body.length("upper_arm")
     arms = arm_angles(vel, sh_acc, cfg["arms"], rate, sim["delay_frames"] + 2, arm_com)
-    pose, contact = _pose(trial, sim, arms)
+    pose, contact = _pose(trial, sim, cfg, arms)
     lms, pts = compose(trial.participant.body, pose, plat["pos"], static=static)
     com, seg = _truth_com(model, lms)
     return {"t": t, "landmarks": lms, "markers": pts, "com": com, "seg": seg,
@@ -97,7 +110,16 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
 
 
 def truth_frame(kin: dict) -> pd.DataFrame:
-    """Per-frame ground truth table of one trial."""
+    """Per-frame ground truth table of one trial.
+
+    Columns: ``frame`` (1-based C3D frame), ``time_s``, ``com_{x,y,z}_m`` (WFM whole-body CoM
+    of the skeleton's true joint centres, renormalised Winter fractions), ``seg_<segment>_
+    {x,y,z}_m`` for the 13 segments, ``platform_{x,y}_m`` (exact waveform), ``bos_{ap,ml}_
+    {min,max}_m`` and ``left_foot_contact``. The true BoS edges are the extremes of the
+    noise-free heel/5th-metatarsal/toe markers of the feet *on the platform* (a swinging or
+    lifted foot is not support), so they differ from the pipeline's all-markers BoS while the
+    left foot is in the air.
+    """
     n = len(kin["t"])
     cols = {"frame": np.arange(1, n + 1), "time_s": kin["t"]}
     for i, ax in enumerate("xyz"):
@@ -117,7 +139,15 @@ def truth_frame(kin: dict) -> pd.DataFrame:
 
 
 def trial_truth_row(trial: Trial, sim: dict, cfg: dict) -> dict:
-    """Row of trials_truth.tsv: onset, strategy and step events as 1-based C3D frames."""
+    """Row of trials_truth.tsv: onset, strategy and step events as 1-based C3D frames.
+
+    ``strategy``: ``dbos`` when the model decided to step (crossover of the left leg),
+    ``fbos`` when the left foot was unloaded (counterbalance on the right foot) without a step,
+    ``none`` otherwise. ``step_onset_frame`` is the first frame of the swing (the decision);
+    extra columns: ``liftoff_frame`` (left foot leaves), ``touchdown_frame`` (it lands again,
+    after the step or the counterbalance), ``xcom_beyond_edge_m`` (largest excursion of the
+    extrapolated CoM beyond the right foot's lateral edge while on one foot, up to a decision).
+    """
     ev = sim["events"]
     stepped = ev["decision"] >= 0
     strategy = "dbos" if stepped else ("fbos" if ev["liftoff"] >= 0 else "none")
