@@ -84,17 +84,26 @@ def classify_strategy(right_edge_rel_y_m: np.ndarray, onset: int, stop: int,
             "boundary_change_time_s": float(over[0] / rate_hz) if over.size else np.nan}
 
 
+def trial_strategy(ts: pd.DataFrame, onset_frame: int, window_s: float, threshold_m: float) -> dict:
+    """Strategy of one trial from its WFM time series: the right BoS boundary is the rightmost
+    foot marker (``bos_ml_min_m``), so a crossover step of the left foot counts as well as a
+    side step of the right one."""
+    ts = ts.sort_values("frame")
+    rate = 1.0 / np.median(np.diff(ts["time_s"].to_numpy()))
+    onset = int(np.searchsorted(ts["frame"].to_numpy(), onset_frame))
+    stop = min(onset + int(round(window_s * rate)) + 1, len(ts))
+    right = (ts["bos_ml_min_m"] - ts["platform_y_m"]).to_numpy()
+    return classify_strategy(right, onset, stop, threshold_m, rate)
+
+
 def trial_mos_rows(ts: pd.DataFrame, fsr: pd.DataFrame, omega0_rad_s: float, onset_frame: int,
                    window_s: float, threshold_m: float, ids: dict) -> tuple[list[dict], dict]:
     """ξ at P1 and P2 with each FSR model for one large-left trial (WFM time series)."""
     ts = ts.sort_values("frame")
     frame = ts["frame"].to_numpy()
-    rate = 1.0 / np.median(np.diff(ts["time_s"].to_numpy()))
     onset = int(np.searchsorted(frame, onset_frame))
-    stop = min(onset + int(round(window_s * rate)) + 1, len(frame))
-    platform_y = ts["platform_y_m"].to_numpy()
     right, left = ts["lateral_right_y_m"].to_numpy(), ts["lateral_left_y_m"].to_numpy()
-    qc = {**ids, **classify_strategy(right - platform_y, onset, stop, threshold_m, rate)}
+    qc = {**ids, **trial_strategy(ts, onset_frame, window_s, threshold_m)}
     events = platform_events(ts["platform_vy_m_s"].to_numpy(), onset)
     rows = []
     for event, i in events.items():

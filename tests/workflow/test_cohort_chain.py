@@ -60,3 +60,21 @@ def test_detected_onset_within_two_frames_of_the_truth(cohort, processed):
         errors += list(merged["onset_frame"] - merged["onset_frame_true"])
     print(f"\nonset error (frames): {pd.Series(errors).value_counts().sort_index().to_dict()}")
     assert max(abs(e) for e in errors) <= 2
+
+
+def test_strategy_from_kinematics_agrees_with_the_truth(cohort, processed):
+    from stabmargin.lateral import trial_strategy
+
+    truth = pd.read_csv(cohort / "truth" / "trials_truth.tsv", sep="\t", dtype={"participant": str})
+    truth = truth.set_index(["participant", "trial"])["strategy"].str.lower()
+    decisions = []
+    for pid, tables in processed.items():
+        ts, qc = tables["timeseries"], tables["qc"]
+        large = qc[(qc["magnitude"] == "large") & (qc["direction"] == "left")]
+        for t in large.itertuples():
+            g = ts[(ts["trial"] == t.trial) & (ts["model"] == "WFM")]
+            d = trial_strategy(g, t.onset_frame, 2.0, 0.05)
+            decisions.append((d["strategy"].lower(), truth[(pid, t.trial)]))
+    agree = np.mean([a == b for a, b in decisions])
+    print(f"\nstrategy agreement {100 * agree:.0f}% over {len(decisions)} large-left trials: {decisions}")
+    assert len(decisions) == 4 * N_PARTICIPANTS and agree >= 0.95
