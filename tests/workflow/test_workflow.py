@@ -7,7 +7,7 @@ import pandas as pd
 
 from stabmargin.recording import verify_rrd
 
-from .conftest import ENV, snakemake
+from .conftest import ENV, copy_workflow, snakemake
 
 
 
@@ -66,3 +66,17 @@ def test_unreadable_trial_fails_cleanly_with_no_partial_output(workdir):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "PiG_Motion-FlatFoot-Full.c3d" in lines[0]
     assert not (workdir / "out").exists()
+
+
+def test_reduced_main_job_end_to_end(root, tmp_path):
+    """The main job on 3 simulated participants: cohort, trial chain, statistics, report."""
+    copy_workflow(root, tmp_path)
+    snakemake(tmp_path, "--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
+    results = tmp_path / "results/ci"
+    anova = pd.read_csv(results / "study1/anova.csv")
+    assert set(anova["direction"]) == {"forward", "backward", "left", "right"}
+    assert (anova["n"] == 3).all()
+    index = (results / "reports/index.html").read_text()
+    assert "These data are simulated" in index and "Table 4.3" in index
+    # quiet + 16 small + 4 large per participant (the static calibration trial is not recorded)
+    assert len(list((results / "reports/recordings").glob("P0*/*.rrd"))) == 3 * (1 + 16 + 4)

@@ -1,0 +1,12 @@
+# Reduced configuration of the main job for CI and tests: 3 simulated participants, a coarse FSR.
+# Merged over config/config.yaml (snakemake --configfile config/config.yaml config/config.ci.yaml).
+dataset:
+  simulated: true
+  root: results/ci/cohort
+  participants: results/ci/cohort/participants.tsv
+  trials: results/ci/cohort/trials.tsv
+cohort:
+  seed: 2018
+  n_participants: 3
+results_dir: results/ci
+reports_dir: results/ci/reports
