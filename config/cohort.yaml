@@ -2,8 +2,9 @@
 # Every random quantity is drawn from numpy Generators seeded from `seed` via SeedSequence
 # (one child per participant, one grandchild per trial), so a participant's files do not depend
 # on how many participants are generated.
-seed: 20180434
+seed: 2018                       # the main job passes config.yaml cohort.seed (also 2018)
 n_participants: 10
+participants_per_batch: 5        # trials of this many participants are simulated together (memory)
 rate_hz: 100.0
 sim_dt_s: 0.002                  # integration step (500 Hz controller)
 burn_in_s: 1.5                   # simulated, not recorded (settles the quiet-stance sway)

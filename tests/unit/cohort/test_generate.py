@@ -148,3 +148,21 @@ def test_step_moves_a_foot_and_counterbalance_keeps_the_stance_foot(sheets, coho
             assert str(r.stepped) == "True" and int(r.step_onset_frame) > int(r.onset_frame)
             assert _foot_travel(data, feet["L"], PLATFORM_MARKERS) > 0.10
         assert _foot_travel(data, feet["R"], PLATFORM_MARKERS) < 0.01
+
+
+def test_responses_are_in_realistic_ranges(sheets, cohort_dir):
+    """Guards on realism: quiet-stance sway, direction and size of the CoM response."""
+    def rel_com(trial):
+        t = pd.read_parquet(cohort_dir / "truth" / f"P01_{trial}.parquet")
+        return (t[["com_x_m", "com_y_m"]].to_numpy() - t[["platform_x_m", "platform_y_m"]].to_numpy(), t)
+    quiet, t = rel_com("quiet")
+    assert 0.002 < quiet[:, 0].std() < 0.012 and 0.0008 < quiet[:, 1].std() < 0.006
+    assert 0.52 < t.com_z_m.mean() / sheets[0].height_m[0] < 0.62   # Winter: CoM at ~0.55-0.57 H
+    onset = sheets[2].set_index("trial")["onset_frame"]
+    for trial, axis, sign in (("bwd_small_1", 0, 1), ("fwd_small_1", 0, -1),
+                              ("left_small_1", 1, -1), ("right_small_1", 1, 1)):
+        c, _ = rel_com(trial)
+        o = int(onset[trial]) - 1
+        d = c[o:o + 40, axis] - c[o, axis]          # acceleration phase and just after
+        peak = d[np.argmax(np.abs(d))]
+        assert np.sign(peak) == sign and 0.005 < abs(peak) < 0.12, trial   # body lags the platform
