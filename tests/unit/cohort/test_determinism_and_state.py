@@ -26,19 +26,21 @@ def _digests(folder):
 
 
 def test_same_seed_gives_byte_identical_files(tmp_path, cohort_cfg):
+    """Generating P01 alone and within a two-participant cohort from the same seed must give
+    the same bytes (determinism, and independence of the cohort size); another seed differs."""
     cfg = _small(cohort_cfg)
-    runs = {"a": (cfg["seed"], 1), "b": (cfg["seed"], 1), "two": (cfg["seed"], 2),
-            "other": (cfg["seed"] + 1, 1)}
+    runs = {"one": (cfg["seed"], 1), "two": (cfg["seed"], 2), "other": (cfg["seed"] + 1, 1)}
     digests = {}
     for name, (seed, n) in runs.items():
         generate(tmp_path / name, dict(cfg, seed=seed), n_participants=n, log=lambda *x: None)
         digests[name] = _digests(tmp_path / name)
-    da = digests["a"]
-    assert len(da) == 2 + 2 + 7 + 7 and da == digests["b"]   # sheets, truth sheets, C3D, parquet
-    assert not any(name.startswith(".") or name.endswith(".part") for name in da)
-    # a participant's files do not depend on how many participants are generated
-    assert all(digests["two"][k] == v for k, v in da.items() if k.startswith(("P01", "truth/P01")))
-    assert da["P01/P01_quiet.c3d"] != digests["other"]["P01/P01_quiet.c3d"]
+    one, two = digests["one"], digests["two"]
+    assert len(one) == 2 + 2 + 7 + 7                      # sheets, truth sheets, C3D, parquet
+    assert not any(name.startswith(".") or name.endswith(".part") for name in one)
+    p01 = [k for k in one if k.startswith(("P01", "truth/P01"))]
+    assert len(p01) == 14 and all(two[k] == one[k] for k in p01)
+    assert len(two) == 4 + 28
+    assert one["P01/P01_quiet.c3d"] != digests["other"]["P01/P01_quiet.c3d"]
 
 
 def test_step_decision_follows_the_simulated_state(cohort_cfg):
