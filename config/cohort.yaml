@@ -86,6 +86,8 @@ artefacts:
     damping_ratio: 0.35
     gain: {min: 2.0, max: 5.0}                   # × the rigid response to segment acceleration
     drift_sd_m: 0.0020                           # slow skin sliding (band-limited)
+    bony_scale: 0.1                              # feet and malleoli: little soft tissue
+    max_m: 0.008                                 # soft limit of the displacement (tanh)
     drift_tau_s: 0.5
   gaps:
     per_trial: 3.0                               # Poisson mean of occlusions per motion trial

@@ -15,7 +15,7 @@ from .arms import second_order
 #: Markers moving as one rigid plate on the skin.
 CLUSTERS = [["LTH1", "LTH2", "LTH3"], ["RTH1", "RTH2", "RTH3"],
             ["LFT1", "LFT2", "LFT3"], ["RFT1", "RFT2", "RFT3"]]
-#: Markers on bony, shod-free feet move little relative to bone.
+#: Markers over bone (feet, malleoli) move little relative to it (``bony_scale``).
 LOW_WOBBLE = {"LHEE", "LMT5", "LTOE", "RHEE", "RMT5", "RTOE", "LFT1", "LFT2", "LFT3",
               "RFT1", "RFT2", "RFT3", "LANK", "RANK", "LANM", "RANM"}
 
@@ -40,13 +40,14 @@ def wobble(rng: np.random.Generator, markers: dict, labels: list[str], cfg: dict
         acc = np.gradient(np.gradient(pos, axis=0), axis=0) * rate_hz ** 2
         hz = rng.uniform(cfg["natural_hz"]["min"], cfg["natural_hz"]["max"])
         gain = rng.uniform(cfg["gain"]["min"], cfg["gain"]["max"])
-        scale = 0.3 if group[0] in LOW_WOBBLE else 1.0
+        scale = cfg["bony_scale"] if group[0] in LOW_WOBBLE else 1.0
         w = 2 * np.pi * hz
         b, a = signal.bilinear([1.0], [1.0, 2 * cfg["damping_ratio"] * w, w * w], fs=rate_hz)
         disp = -gain * second_order(acc - acc[:1], b, a)
         disp += _ou(rng, len(pos), cfg["drift_sd_m"], cfg["drift_tau_s"] * rate_hz)
+        limit = cfg["max_m"]                    # tissue stretches only so far (soft limit)
         for m in group:
-            out[m] = scale * disp
+            out[m] = limit * np.tanh(scale * disp / limit)
     return out
 
 
