@@ -62,10 +62,15 @@ controller:
       trunk_gain_rad_per_m: 2.0                  # posture shift per metre of xCoM error
       leg_gain_rad_per_m: 2.0
       hip_max_nm_per_kg: 1.29                    # thesis Table 6.1 (abduction)
+      reference_posture_rad: {pelvis_hike: 0.04, trunk_lean: 0.03, leg_abduction: 0.12}
+      trunk_limit_rad: 0.35                      # largest posture shift of the trunk
+      leg_limit_rad: 0.45                        # and of the free leg
+      min_airborne_s: 0.3                        # the lifted foot lands again after at least this
     step:
       capacity_m: {min: 0.120, max: 0.146}       # xCoM beyond the foot edge tolerated before stepping
       capacity_trial_sd_m: 0.007                 # trial-to-trial variation of that threshold
       margin_m: 0.08                             # landing point beyond the xCoM
+      landing_range_m: [0.18, 0.32]              # crossover landing, right of the right ankle
       swing_time_s: 0.30
       swing_lift_m: 0.06                         # swing-leg shortening (knee flexion)
       cross_forward_m: 0.10                      # 3-D mapping: swing foot passes in front

@@ -7,20 +7,18 @@ from __future__ import annotations
 import numpy as np
 from .chain import Chain, accelerations, com_velocity
 
-#: Single-support ("counterbalance") reference posture: left hip hiked, trunk leaning toward
-#: the lifted leg, left leg abducted (rad). The right-leg angle is solved so that the CoM lies
-#: over the right ankle.
-SS_POSTURE = {"pelvis_hike": 0.04, "trunk_lean": 0.03, "leg_abduction": 0.12}
-
-
 def feedforward(chain: Chain, q_eq: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Joint torques (B, n_joints) holding the posture ``q_eq`` static (least-norm if redundant)."""
     bias = chain.bias_forces(q_eq, np.zeros_like(q_eq), np.zeros(q_eq.shape[0]))
     return np.einsum("jk,bk->bj", np.linalg.pinv(s.T), -bias)
 
 
-def ss_equilibrium(chain: Chain, posture: dict = SS_POSTURE) -> np.ndarray:
-    """Single-support equilibrium q (B, 4) with the CoM above the right ankle."""
+def ss_equilibrium(chain: Chain, posture: dict) -> np.ndarray:
+    """Single-support equilibrium q (B, 4) with the CoM above the right ankle.
+
+    ``posture`` (rad): ``pelvis_hike`` (left hip up), ``trunk_lean`` (toward the lifted leg),
+    ``leg_abduction`` (left leg); the right-leg angle is solved by Newton's method.
+    """
     b = chain.mass_kg.shape[0]
     q = np.tile([0.0, np.pi / 2 - posture["pelvis_hike"], posture["trunk_lean"],
                  -posture["leg_abduction"]], (b, 1))

@@ -113,8 +113,8 @@ class FrontalSim:
         tau_ss = np.zeros_like(tau_ds)
         err = xcom(self.chain, xd[:, :4], xd[:, 4:], self.omega0)
         ref = g["x_eq"] @ s[:4].T
-        ref[:, 2] += np.clip(-g["cb_trunk"] * err, -0.35, 0.35)
-        ref[:, 3] += np.clip(g["cb_leg"] * err, -0.45, 0.45)
+        ref[:, 2] += np.clip(-g["cb_trunk"] * err, -g["trunk_limit"], g["trunk_limit"])
+        ref[:, 3] += np.clip(g["cb_leg"] * err, -g["leg_limit"], g["leg_limit"])
         tau_ss[:, 1:4] = (g["tau_ff"][:, 1:] + noise[:, 1:4] - g["ss_k"] * (rel[:, 1:4] - ref[:, 1:])
                           - g["ss_b"] * reld[:, 1:4])
         tau_ss[:, 0] = g["tau_ff"][:, 0] - g["ankle_k"] * err - g["ankle_d"] * xd[:, 4] + noise[:, 0]
@@ -166,13 +166,15 @@ class FrontalSim:
         xc = xcom(self.chain, xd[:, :4], xd[:, 4:], self.omega0)
         self.xcom_min = np.minimum(self.xcom_min, np.where(self.mode == SS, xc, np.inf))
         fail = (self.mode == SS) & (xc < -0.5 * g["foot_width"] - g["capacity"])
-        self.target[fail] = np.clip(xc[fail] - g["step_margin"][fail], -0.32, -0.18)
+        self.target[fail] = np.clip(xc[fail] - g["step_margin"][fail], -g["step_max"][fail],
+                                    -g["step_min"][fail])
         self.mode[fail], self.events["decision"][fail] = SWING, k
         ankle_y, ankle_z = point(self.amp, q)
         since = (k - self.events["decision"]) * self.dt
         down = ((ankle_z <= 0.0) | (ankle_y <= self.target + 0.02)) & (since > 0.5 * g["swing_time"])
         land = (self.mode == SWING) & (down | (since > g["swing_time"] + 0.1))
-        land |= (self.mode == SS) & (ankle_z <= 0.0) & ((k - self.events["liftoff"]) * self.dt > 0.3)
+        airborne = (k - self.events["liftoff"]) * self.dt
+        land |= (self.mode == SS) & (ankle_z <= 0.0) & (airborne > g["min_airborne"])
         if land.any():
             self.mode[land], self.events["touchdown"][land] = LANDED, k
             self.pin[land] = np.stack([ankle_y, np.zeros_like(ankle_y)], axis=1)[land]

@@ -60,7 +60,7 @@ def _frontal_gains(ch: Chain, q0, trials, delay, cfg):
     mgh = mass * GRAVITY_MPS2 * ch.com(q0)[1]
     mgd = ch.mass_kg[:, 2] * GRAVITY_MPS2 * np.abs(ch.amp[:, 2, 2])
     s4 = selection_matrix(FRONTAL_JOINTS, 4)[:4]
-    q_eq = ss_equilibrium(ch)
+    q_eq = ss_equilibrium(ch, cb["reference_posture_rad"])
     full = lambda v: np.full(b, float(v))
     bp = c["bpas_nms"]
     return {
@@ -83,7 +83,10 @@ def _frontal_gains(ch: Chain, q0, trials, delay, cfg):
         "capacity": np.array([tr.capacity_m for tr in trials]),
         "step_margin": full(st["margin_m"]), "swing_time": full(st["swing_time_s"]),
         "swing_lift": full(st["swing_lift_m"]), "kp_swing": full(st["kp_nm_per_rad"]),
-        "kd_swing": full(st["kd_nms"]), "baum": full(c["baumgarte_per_s"])}
+        "kd_swing": full(st["kd_nms"]), "baum": full(c["baumgarte_per_s"]),
+        "trunk_limit": full(cb["trunk_limit_rad"]), "leg_limit": full(cb["leg_limit_rad"]),
+        "step_min": full(st["landing_range_m"][0]), "step_max": full(st["landing_range_m"][1]),
+        "min_airborne": full(cb["min_airborne_s"])}
 
 
 def simulate(trials: list[Trial], model: SegmentModel, cfg: dict) -> list[dict]:
