@@ -2,8 +2,9 @@
 # Every random quantity is drawn from numpy Generators seeded from `seed` via SeedSequence
 # (one child per participant, one grandchild per trial), so a participant's files do not depend
 # on how many participants are generated.
-seed: 20180434
+seed: 2018                       # the main job passes config.yaml cohort.seed (also 2018)
 n_participants: 10
+participants_per_batch: 5        # trials of this many participants are simulated together (memory)
 rate_hz: 100.0
 sim_dt_s: 0.002                  # integration step (500 Hz controller)
 burn_in_s: 1.5                   # simulated, not recorded (settles the quiet-stance sway)
@@ -61,10 +62,15 @@ controller:
       trunk_gain_rad_per_m: 2.0                  # posture shift per metre of xCoM error
       leg_gain_rad_per_m: 2.0
       hip_max_nm_per_kg: 1.29                    # thesis Table 6.1 (abduction)
+      reference_posture_rad: {pelvis_hike: 0.04, trunk_lean: 0.03, leg_abduction: 0.12}
+      trunk_limit_rad: 0.35                      # largest posture shift of the trunk
+      leg_limit_rad: 0.45                        # and of the free leg
+      min_airborne_s: 0.3                        # the lifted foot lands again after at least this
     step:
       capacity_m: {min: 0.120, max: 0.146}       # xCoM beyond the foot edge tolerated before stepping
       capacity_trial_sd_m: 0.007                 # trial-to-trial variation of that threshold
       margin_m: 0.08                             # landing point beyond the xCoM
+      landing_range_m: [0.18, 0.32]              # crossover landing, right of the right ankle
       swing_time_s: 0.30
       swing_lift_m: 0.06                         # swing-leg shortening (knee flexion)
       cross_forward_m: 0.10                      # 3-D mapping: swing foot passes in front
@@ -85,6 +91,8 @@ artefacts:
     damping_ratio: 0.35
     gain: {min: 2.0, max: 5.0}                   # × the rigid response to segment acceleration
     drift_sd_m: 0.0020                           # slow skin sliding (band-limited)
+    bony_scale: 0.1                              # feet and malleoli: little soft tissue
+    max_m: 0.008                                 # soft limit of the displacement (tanh)
     drift_tau_s: 0.5
   gaps:
     per_trial: 3.0                               # Poisson mean of occlusions per motion trial
