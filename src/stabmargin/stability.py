@@ -40,10 +40,13 @@ def margin_of_stability(xcom_m: np.ndarray, b_min: np.ndarray, b_max: np.ndarray
 
 
 def detect_onset(platform_velocity_m_s: np.ndarray, threshold_m_s: float,
-                 fit_fractions: tuple[float, float] = (0.25, 0.7)) -> int | None:
+                 fit_fractions: tuple[float, float] = (0.25, 0.7),
+                 sustain_samples: int = 5) -> int | None:
     """Index of the perturbation onset from the platform velocity along the perturbation axis.
 
-    The platform is taken to move once its speed exceeds ``threshold_m_s``. Because the platform
+    The platform is taken to move once its speed exceeds ``threshold_m_s`` for ``sustain_samples``
+    samples in a row (a lone sample over the threshold — noise, or the filter's edge transient —
+    is not motion). Because the platform
     accelerates at a constant rate (square-wave acceleration) and a zero-lag low-pass filter
     leaves a linear ramp unchanged away from its corners, the onset is found by fitting a line to
     the rising speed between ``fit_fractions`` of the first peak and extrapolating it to zero
@@ -52,10 +55,11 @@ def detect_onset(platform_velocity_m_s: np.ndarray, threshold_m_s: float,
     Returns None if the platform never moves.
     """
     speed = np.abs(np.nan_to_num(platform_velocity_m_s, nan=0.0))
-    above = np.flatnonzero(speed > threshold_m_s)
-    if above.size == 0:
+    over = speed > threshold_m_s
+    sustained = np.convolve(over, np.ones(sustain_samples, int), "valid") == sustain_samples
+    if not sustained.any():
         return None
-    start = int(above[0])
+    start = int(np.argmax(sustained))
     falling = np.flatnonzero(np.diff(speed[start:]) < 0)
     peak = start + (int(falling[0]) if falling.size else len(speed) - 1 - start)
     low, high = fit_fractions[0] * speed[peak], fit_fractions[1] * speed[peak]
