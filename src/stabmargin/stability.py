@@ -51,6 +51,7 @@ def detect_onset(platform_velocity_m_s: np.ndarray, threshold_m_s: float,
     leaves a linear ramp unchanged away from its corners, the onset is found by fitting a line to
     the rising speed between ``fit_fractions`` of the first peak and extrapolating it to zero
     speed; the filter-rounded corner near the onset (and the threshold's delay) do not bias it.
+    The onset is the sample nearest that zero crossing.
     If the rise has too few samples for a fit, the threshold crossing is returned.
     Returns None if the platform never moves.
     """
