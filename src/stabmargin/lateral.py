@@ -55,6 +55,18 @@ def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
     return f
 
 
+def read_continuous_fsr(path) -> pd.DataFrame:
+    """Long table (condition, c_bar, boundary_m, l_b_m) from the FSR stage's continuous CSV, which
+    is wide (cbar, l_B_m, then one boundary column per condition). NaN boundaries (a condition
+    without enough converged points) are dropped, so using that condition raises an error."""
+    wide = pd.read_csv(path)
+    if "condition" in wide.columns:
+        return wide
+    long = wide.melt(id_vars=["cbar", "l_B_m"], var_name="condition", value_name="boundary_m")
+    long = long.rename(columns={"cbar": "c_bar", "l_B_m": "l_b_m"}).dropna(subset=["boundary_m"])
+    return long[long["condition"] != "Hof"].reset_index(drop=True)
+
+
 def adjusted_mos(c_bar, com_velocity_m_s, omega0_rad_s: float, boundary_m):
     """ξ = ω0⁻¹ċ − ċ_max(c̄)/ω0 (m): zero on the boundary, positive inside the stable region."""
     return np.asarray(com_velocity_m_s) / omega0_rad_s - np.asarray(boundary_m)

@@ -97,7 +97,7 @@ def cmd_lateral(args) -> None:
     cfg = load_config(args.config)
     results = Path(cfg["results_dir"])
     out = results / "lateral"
-    fsr = pd.read_csv(args.fsr)
+    fsr = lateral.read_continuous_fsr(args.fsr)
     mos, decisions = lateral_tables(results, fsr, cfg)
     if mos.empty:
         raise ValueError("no large leftward perturbation or quiet trial to analyse")
@@ -122,5 +122,5 @@ def add_parser(sub) -> None:
     p = sub.add_parser("lateral", help="adjusted lateral MoS, strategies and mixed ANOVAs",
                        description=cmd_lateral.__doc__)
     p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
-    p.add_argument("--fsr", required=True, help="continuous FSR CSV (condition, c_bar, boundary_m, l_b_m)")
+    p.add_argument("--fsr", required=True, help="continuous FSR CSV of the fsr stage (results/fsr/fsr_continuous.csv)")
     p.set_defaults(func=cmd_lateral)

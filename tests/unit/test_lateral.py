@@ -87,3 +87,16 @@ def test_onset_of_a_filtered_square_wave_platform(a_m_s2, v_peak_m_s):
     x_filtered, _ = lowpass(x + np.random.default_rng(0).normal(0, 2e-4, x.size), 6.0, rate)
     onset = detect_onset(central_difference(x_filtered, rate), 0.02)
     assert abs(onset - onset_true) <= 1
+
+
+def test_reading_the_fsr_stage_wide_csv(tmp_path):
+    from stabmargin.lateral import read_continuous_fsr
+
+    path = tmp_path / "fsr_continuous.csv"
+    pd.DataFrame({"cbar": [0.0, 0.5, 1.0], "l_B_m": 0.443, "Hof": [0.0, -0.2215, -0.443],
+                  "S": [-0.05, -0.3, -0.55], "Pmid": [np.nan] * 3}).to_csv(path, index=False)
+    fsr = read_continuous_fsr(path)
+    assert set(fsr["condition"]) == {"S"}
+    assert boundary_function(fsr, "S")(0.5, 0.443) == pytest.approx(-0.3)
+    with pytest.raises(ValueError, match="no condition 'Pmid'"):
+        boundary_function(fsr, "Pmid")
