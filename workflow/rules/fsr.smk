@@ -1,0 +1,45 @@
+# Feasible stability regions: one job per condition (parallel on a cluster), then one combine job.
+# Solutions are cached in results/fsr/: later stages read the CSVs and never recompute them.
+FSR_CONDITIONS = ["S", "S_left", "S_right", "Pmid", "Ppeak"]
+
+
+wildcard_constraints:
+    condition="|".join(FSR_CONDITIONS),
+
+
+rule fsr_solve:
+    input:
+        model=config["fsr"]["model"],
+    output:
+        f"{RESULTS}/fsr/batches/{{condition}}.csv",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/fsr/batches/{{condition}}.log",
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=60,
+    # Exit status 3 means some points failed: they are recorded as failed in the CSV (and left out
+    # of the spline by fsr_combine), which is a result, not a crash.
+    shell:
+        "python -m stabmargin fsr solve --config {input.model} --condition {wildcards.condition} "
+        "--out {output} > {log} 2>&1 || [ $? -eq 3 ]"
+
+
+rule fsr_combine:
+    input:
+        model=config["fsr"]["model"],
+        batches=expand(f"{RESULTS}/fsr/batches/{{condition}}.csv", condition=FSR_CONDITIONS),
+    output:
+        points=report(f"{RESULTS}/fsr/fsr_points.csv", caption="../report/fsr_points.rst", category="Study 2"),
+        continuous=f"{RESULTS}/fsr/fsr_continuous.csv",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/fsr/combine.log",
+    params:
+        out_dir=lambda wc, output: Path(output.points).parent,
+    shell:
+        "python -m stabmargin fsr combine --config {input.model} --out-dir {params.out_dir} "
+        "{input.batches} > {log} 2>&1"

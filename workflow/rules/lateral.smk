@@ -1,0 +1,20 @@
+# Adjusted lateral MoS on the large leftward perturbations against the FSRs (Study 2).
+
+
+rule lateral_mos:
+    input:
+        cfg=rules.resolved_config.output[0],
+        qc=f"{RESULTS}/study1/qc.parquet",
+        fsr=f"{RESULTS}/fsr/fsr_continuous.csv",
+    output:
+        mos=f"{RESULTS}/lateral/mos.csv",
+        anova=report(f"{RESULTS}/lateral/anova.csv", caption="../report/lateral_anova.rst", category="Study 2"),
+        table=report(f"{RESULTS}/lateral/table_6_3.csv", caption="../report/table_6_3.rst", category="Study 2"),
+        figure_p1=report(f"{RESULTS}/lateral/figure_6_4.svg", caption="../report/figure_6_4.rst", category="Study 2"),
+        figure_p2=report(f"{RESULTS}/lateral/figure_6_6.svg", caption="../report/figure_6_6.rst", category="Study 2"),
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/lateral/mos.log",
+    shell:
+        "python -m stabmargin lateral --config {input.cfg} --fsr {input.fsr} > {log} 2>&1"
