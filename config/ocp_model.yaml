@@ -1,0 +1,98 @@
+# Six-body frontal-plane counterbalance model of Study 2 (Inkol 2018, Table 6.1, App. 9.2-9.3;
+# spec study2-lateral-fsr.md) and the settings of the FSR optimal control problems.
+# SI units throughout. Segment properties are DERIVED in code (stabmargin.ocp.model.derive_segments)
+# from the Winter fractions below, so a user edits fractions, not numbers that could drift apart.
+# The derived values for H = 1.80 m, m_B = 75 kg are quoted in comments for the reader.
+name: inkol2018_counterbalance_1p80m_75kg
+version: 1
+
+body:
+  height_m: 1.80
+  mass_kg: 75.0
+  platform_mass_kg: 108.0
+  gravity_m_s2: 9.81
+  com_height_m: 1.01          # Table 6.1 c_z at cbar = 0.5; also sets the joint stiffnesses
+  omega0_per_s: 2.74          # Table 6.1; used to express FSR boundaries as cdot/omega0 (m)
+
+# Winter (2009) Fig. 4.1 height fractions and Table 4.1 (Dempster) segment data.
+winter:
+  greater_trochanter_height_frac: 0.530   # hip joint centre taken at the greater trochanter
+  knee_height_frac: 0.285                 # femoral condyles: thigh / shank boundary
+  ankle_height_frac: 0.039                # ankle joint centre; also the left-foot length (ankle->sole)
+  foot_width_frac: 0.055                  # Table 6.1 single foot width, 0.099 m
+  pelvis_width_frac: 0.191                # Table 6.1 hip joint centre distance, 0.344 m (0.3438)
+  thigh: {mass_frac: 0.100, com_frac_prox: 0.433, rgyr_frac_com: 0.323}
+  shank: {mass_frac: 0.0465, com_frac_prox: 0.433, rgyr_frac_com: 0.302}
+  foot: {mass_frac: 0.0145}
+  hat: {mass_frac: 0.678, com_frac_gt_to_gh: 0.626, shoulder_height_frac: 0.818}
+# Derivation (done in derive_segments, numbers for H = 1.80 m, m_B = 75 kg):
+# * leg (bodies 3, 5) = thigh + shank, m = 0.1465 m_B = 10.99 kg, length ankle->hip
+#   l3 = l5 = (0.530 - 0.039) H = 0.8838 m. Thigh CoM height 0.530H - 0.433*(0.245H) = 0.4239H,
+#   shank CoM height 0.285H - 0.433*(0.246H) = 0.1785H; combined 0.3460H = 0.6228 m, so
+#   lc3 (from the right ankle) = 0.5526 m and lc5 (from the left hip) = 0.3312 m.
+#   I3 = I5 = sum m_s (rg_s L_s)^2 + m_s d_s^2 (Winter radii of gyration about the segment CoM,
+#   applied to the AP axis, plus Steiner to the combined CoM) = 0.679 kg m^2.
+# * feet (bodies 2, 6): m = 0.0145 m_B = 1.0875 kg. In the frontal plane the foot is a uniform box
+#   foot width (0.099 m) x ankle height (0.0702 m): l6 = 0.0702 m, lc6 = l6/2, I6 = m(w^2+h^2)/12
+#   = 1.33e-3 kg m^2 (Winter's foot radius of gyration refers to foot length, i.e. sagittal).
+# * HAT box (body 4): m = 0.678 m_B = 50.85 kg; width = pelvis width l4 = 0.3438 m, height =
+#   hip-to-vertex (1 - 0.530) H = 0.846 m; I4 = m (w^2 + h^2)/12 = 3.53 kg m^2 (about its CoM).
+#   lc4,3 = l4/2 (left-right symmetric). lc4,2 (CoM height above the hip line): see hat_com_mode.
+hat_com_mode: match_com_height
+# match_com_height (default): lc4,2 is chosen so that the whole-body CoM at the upright cbar = 0.5
+#   posture is exactly com_height_m (1.01 m) -> lc4,2 = 0.2650 m. This reproduces the thesis'
+#   stated c_z, which Winter's HAT CoM alone does not.
+# winter: HAT CoM at 0.626 of greater trochanter -> glenohumeral (0.818 H) -> lc4,2 = 0.3245 m,
+#   whole-body CoM height 1.050 m (4 cm above Table 6.1).
+
+joints:
+  # relative angle sign: + = ankle eversion / hip abduction (both sides, see model.py)
+  ankle:
+    stiffness_frac_mgcz: 0.05     # K_A = 0.05 m_B g c_z = 37.2 N m/rad
+    damping_Nms_per_rad: 1.5
+    peak_torque_Nm_per_kg: {positive: 0.43, negative: 0.35}   # eversion, inversion (x m_B)
+    range_rad: {positive: 0.34, negative: 0.63}               # eversion, inversion
+  hip:
+    stiffness_frac_mgcz: 0.025    # K_H = 18.6 N m/rad
+    damping_Nms_per_rad: 3.33
+    peak_torque_Nm_per_kg: {positive: 1.29, negative: 0.75}   # abduction, adduction
+    range_rad: {positive: 0.71, negative: 0.45}               # abduction, adduction
+
+activation:
+  t_act_s: 0.015
+  t_deact_s: 0.060
+  eta: 0.1        # thesis value; De Groote et al. (2016) use ~10 (sharper act/deact switch)
+
+perturbation:     # leftward square-wave platform acceleration
+  acceleration_m_s2: 2.9
+  peak_velocity_m_s: 0.87
+  # Pmid starts at v = peak/2 mid-acceleration, Ppeak at v = peak (deceleration onset)
+
+ocp:
+  n_nodes: 29
+  tf_bounds_s: [0.5, 2.0]
+  ds_intervals: 3            # mesh intervals of the double-support phase (free duration >= 0)
+  ds_max_duration_s: 0.3     # and never past (first platform event - 0.02 s)
+  baumgarte_per_s: 10.0      # DS acceleration-level constraint stabilisation (0 = none)
+  foot_clearance_m: 0.001
+  com_margin_m: 0.001        # terminal CoM inside the right foot by >= this
+  cop_margin_m: 0.0001       # right-foot CoP inside the foot by >= this
+  ankle_distance_min_m: 0.20
+  left_foot_cop_in_ds: true  # left-foot contact torque limited by its CoP inside the foot
+  effort_weight: 0.0         # optional regulariser on excitations (0 = pure thesis objective)
+  ipopt:
+    tol: 1.0e-8
+    constr_viol_tol: 1.0e-9
+    acceptable_iter: 0       # no "acceptable" early exit: only Solve_Succeeded counts
+    max_iter: 1500
+    mu_strategy: adaptive
+    print_level: 0
+
+fsr:
+  cbar_S: [0.0, 0.25, 0.50, 0.75, 1.00]
+  cbar_single: [1.00, 1.25, 1.50]
+  cbar_perturbation: [0.0, 0.25, 0.50, 0.75, 1.00]
+  starts_per_point: 3
+  continuous_step: 0.01
+  workers: 2
+  seed: 0

@@ -1,0 +1,1 @@
+"""Direct-collocation feasible stability regions (Inkol 2018, Study 2)."""

@@ -1,0 +1,302 @@
+"""Six-body frontal-plane counterbalance model (Inkol 2018, ch. 6 / App. 9.3) in CasADi SX.
+
+Frame: x lateral, positive = LEFTWARD; z up; platform surface at z = 0. Angles are absolute,
+counter-clockwise from +x, ``q = (p_x, phi1, phi2, phi3, phi4)``; upright: (0, pi/2, 0, -pi/2, -pi/2).
+The right ankle sits at (p_x, h_ankle) on the platform; the right foot is fixed to the platform.
+
+Relative joint angles (sign + = ankle eversion / hip abduction on both sides, derived from the
+geometry: e.g. the right leg leaning laterally over a flat foot is eversion):
+``th1 = phi1 - pi/2, th2 = phi2 - phi1 + pi/2, th3 = phi3 - phi2 + pi/2, th4 = phi4 - phi3``.
+Joint torque tau_j acts on the distal body, so ``Q = (F_b, t1 - t2, t2 - t3, t3 - t4, t4)``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import yaml
+
+UPRIGHT = np.array([0.0, np.pi / 2, 0.0, -np.pi / 2, -np.pi / 2])
+N_Q, N_ACT = 5, 8
+# actuator order: for joint j (R ankle, R hip, L hip, L ankle): (positive, negative) direction
+ACTUATORS = ("R_ankle_ev", "R_ankle_inv", "R_hip_abd", "R_hip_add",
+             "L_hip_abd", "L_hip_add", "L_ankle_ev", "L_ankle_inv")
+JOINT_KIND = ("ankle", "hip", "hip", "ankle")
+
+
+@dataclass
+class Params:
+    """Numeric model parameters (SI). Arrays of bodies are indexed 1..6 with index 0 unused."""
+
+    m: np.ndarray          # (7,) masses, kg
+    length: np.ndarray     # (7,) segment lengths l_i, m (l4 = hip width, l6 = ankle height)
+    lc: np.ndarray         # (7,) origin->CoM along the segment, m (lc4 = lc4,3)
+    lc4_perp: float        # lc4,2: trunk CoM perpendicular to the hip line, m
+    inertia: np.ndarray    # (7,) about the AP axis through the CoM, kg m^2
+    g: float
+    height_m: float
+    body_mass_kg: float
+    foot_width_m: float
+    stance_width_m: float
+    omega0_per_s: float
+    com_height_m: float
+    stiffness: np.ndarray  # (4,) N m/rad
+    damping: np.ndarray    # (4,) N m s/rad
+    torque_max: np.ndarray  # (8,) N m, order ACTUATORS
+    rom_lo: np.ndarray     # (4,) rad, relative angle lower bounds
+    rom_hi: np.ndarray     # (4,) rad
+    rest_angle: np.ndarray  # (4,) rad, spring rest (upright at cbar = 0.5)
+    t_act_s: float
+    t_deact_s: float
+    eta: float
+    raw: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def ankle_height_m(self) -> float:
+        return float(self.length[6])
+
+    @property
+    def bos_width_m(self) -> float:
+        """l_B: distance between the lateral foot edges (hip width + foot width), m."""
+        return self.stance_width_m + self.foot_width_m
+
+
+def derive_segments(cfg: dict) -> dict:
+    """Segment masses, lengths, CoM locations and inertias from Winter fractions (see YAML)."""
+    H, mB, w = cfg["body"]["height_m"], cfg["body"]["mass_kg"], cfg["winter"]
+    h_gt, h_kn = w["greater_trochanter_height_frac"] * H, w["knee_height_frac"] * H
+    h_an = w["ankle_height_frac"] * H
+    th, sh = w["thigh"], w["shank"]
+    m_th, m_sh = th["mass_frac"] * mB, sh["mass_frac"] * mB
+    L_th, L_sh = h_gt - h_kn, h_kn - h_an
+    z_th, z_sh = h_gt - th["com_frac_prox"] * L_th, h_kn - sh["com_frac_prox"] * L_sh
+    m_leg = m_th + m_sh
+    z_leg = (m_th * z_th + m_sh * z_sh) / m_leg
+    # Winter radii of gyration about each CoM, then Steiner to the combined leg CoM
+    i_leg = (m_th * (th["rgyr_frac_com"] * L_th) ** 2 + m_th * (z_th - z_leg) ** 2
+             + m_sh * (sh["rgyr_frac_com"] * L_sh) ** 2 + m_sh * (z_sh - z_leg) ** 2)
+    wf, wp = w["foot_width_frac"] * H, w["pelvis_width_frac"] * H
+    m_ft = w["foot"]["mass_frac"] * mB
+    i_ft = m_ft * (wf ** 2 + h_an ** 2) / 12.0          # uniform box, frontal plane
+    m_hat = w["hat"]["mass_frac"] * mB
+    i_hat = m_hat * (wp ** 2 + (H - h_gt) ** 2) / 12.0  # box: hip width x hip-to-vertex
+    if cfg.get("hat_com_mode", "match_com_height") == "winter":
+        z_hat = h_gt + w["hat"]["com_frac_gt_to_gh"] * (w["hat"]["shoulder_height_frac"] * H - h_gt)
+    else:  # CoM height of the upright model = Table 6.1 c_z
+        rest = 2 * m_leg * z_leg + 2 * m_ft * h_an / 2
+        z_hat = (mB * cfg["body"]["com_height_m"] - rest) / m_hat
+    L_leg = h_gt - h_an
+    return dict(
+        m=np.array([0, cfg["body"]["platform_mass_kg"], m_ft, m_leg, m_hat, m_leg, m_ft]),
+        length=np.array([0, 0, 0, L_leg, wp, L_leg, h_an]),
+        lc=np.array([0, 0, h_an / 2, z_leg - h_an, wp / 2, h_gt - z_leg, h_an / 2]),
+        lc4_perp=z_hat - h_gt,
+        inertia=np.array([0, 0, i_ft, i_leg, i_hat, i_leg, i_ft]),
+        foot_width_m=wf, stance_width_m=wp)
+
+
+def load_params(path: str | Path | None = None, overrides: dict | None = None) -> Params:
+    """Read the YAML parameter file (default ``config/ocp_model.yaml``) into :class:`Params`."""
+    cfg = yaml.safe_load(Path(path or default_config_path()).read_text())
+    for k, v in (overrides or {}).items():  # shallow "section.key" overrides, e.g. for tests
+        sec, key = k.split(".", 1)
+        cfg[sec][key] = v
+    seg, b, jt = derive_segments(cfg), cfg["body"], cfg["joints"]
+    mgcz = b["mass_kg"] * b["gravity_m_s2"] * b["com_height_m"]
+    j = [jt[k] for k in JOINT_KIND]
+    tmax = np.ravel([[x["peak_torque_Nm_per_kg"]["positive"] * b["mass_kg"],
+                      x["peak_torque_Nm_per_kg"]["negative"] * b["mass_kg"]] for x in j])
+    a = cfg["activation"]
+    return Params(**seg, g=b["gravity_m_s2"], height_m=b["height_m"], body_mass_kg=b["mass_kg"],
+                  omega0_per_s=b["omega0_per_s"], com_height_m=b["com_height_m"],
+                  stiffness=np.array([x["stiffness_frac_mgcz"] * mgcz for x in j]),
+                  damping=np.array([x["damping_Nms_per_rad"] for x in j]),
+                  torque_max=tmax,
+                  rom_lo=np.array([-x["range_rad"]["negative"] for x in j]),
+                  rom_hi=np.array([x["range_rad"]["positive"] for x in j]),
+                  rest_angle=np.zeros(4), t_act_s=a["t_act_s"], t_deact_s=a["t_deact_s"],
+                  eta=a["eta"], raw=cfg)
+
+
+def default_config_path() -> Path:
+    return Path(__file__).resolve().parents[3] / "config" / "ocp_model.yaml"
+
+
+def _rot(phi):
+    return ca.vertcat(ca.cos(phi), ca.sin(phi))
+
+
+def _perp(phi):
+    return ca.vertcat(-ca.sin(phi), ca.cos(phi))
+
+
+def points(p: Params, q):
+    """Symbolic positions (2-vectors) of the CoMs of bodies 2..6 and of the landmarks."""
+    px, f1, f2, f3, f4 = (q[i] for i in range(5))
+    ankle_r = ca.vertcat(px, p.ankle_height_m)
+    hip_r = ankle_r + p.length[3] * _rot(f1)
+    hip_l = hip_r + p.length[4] * _rot(f2)
+    ankle_l = hip_l + p.length[5] * _rot(f3)
+    sole_l = ankle_l + p.length[6] * _rot(f4)
+    half = 0.5 * p.foot_width_m
+    return dict(
+        com2=ca.vertcat(px, p.ankle_height_m - p.lc[2]),
+        com3=ankle_r + p.lc[3] * _rot(f1),
+        com4=hip_r + p.lc[4] * _rot(f2) + p.lc4_perp * _perp(f2),
+        com5=hip_l + p.lc[5] * _rot(f3),
+        com6=ankle_l + p.lc[6] * _rot(f4),
+        ankle_r=ankle_r, hip_r=hip_r, hip_l=hip_l, ankle_l=ankle_l, sole_l=sole_l,
+        # the foot's two sole edges: sole point -/+ half width across the foot axis
+        edge_l_a=sole_l + half * _perp(f4), edge_l_b=sole_l - half * _perp(f4))
+
+
+def relative_angles(q):
+    """Joint angles (R ankle, R hip, L hip, L ankle), rad; zero at upright."""
+    return ca.vertcat(q[1] - np.pi / 2, q[2] - q[1] + np.pi / 2, q[3] - q[2] + np.pi / 2,
+                      q[4] - q[3])
+
+
+def relative_rates(dq):
+    """Joint angular velocities (4,), rad/s."""
+    return ca.vertcat(dq[1], dq[2] - dq[1], dq[3] - dq[2], dq[4] - dq[3])
+
+
+class Model:
+    """Symbolic EOM ``M qdd + C qd + G = Q + J^T lam`` and derived functions (CasADi)."""
+
+    def __init__(self, params: Params):
+        self.p = p = params
+        q, dq, ddq = (ca.SX.sym(n, N_Q) for n in ("q", "dq", "ddq"))
+        self.q, self.dq, self.ddq = q, dq, ddq
+        pts = points(p, q)
+        self.body_pos = [pts[f"com{i}"] for i in range(2, 7)]
+        vel = [ca.jtimes(r, q, dq) for r in self.body_pos]
+        phid = [0, dq[1], dq[2], dq[3], dq[4]]  # body 2 does not rotate
+        T = 0.5 * p.m[1] * dq[0] ** 2
+        V = 0
+        for k, i in enumerate(range(2, 7)):
+            T += 0.5 * p.m[i] * ca.dot(vel[k], vel[k]) + 0.5 * p.inertia[i] * phid[k] ** 2
+            V += p.m[i] * p.g * self.body_pos[k][1]
+        M = ca.hessian(T, dq)[0]
+        G = ca.gradient(V, q)
+        # C qd = dM/dt qd - dT/dq (identical to the Christoffel form, cheaper to build)
+        cqd = ca.jtimes(M @ dq, q, dq) - ca.gradient(T, q)
+        th = relative_angles(q)
+        V_spring = 0.5 * ca.sum1(p.stiffness * (th - p.rest_angle) ** 2)
+        self.M, self.G, self.cqd, self.T, self.V = M, G, cqd, T, V
+        f = ca.Function
+        self.f_M = f("M", [q], [M])
+        self.f_G = f("G", [q], [G])
+        self.f_cqd = f("Cqd", [q, dq], [cqd])
+        self.f_C = f("C", [q, dq], [self._christoffel(M, q, dq)])
+        self.f_energy = f("E", [q, dq], [T, V, V_spring])
+        # double support: left sole on the platform at stance width, foot flat
+        phi = ca.vertcat(pts["sole_l"][0] - q[0] - p.stance_width_m, pts["sole_l"][1],
+                         q[4] + np.pi / 2)
+        J = ca.jacobian(phi, q)
+        self.f_phi = f("phi", [q], [phi])
+        self.f_J = f("J", [q], [J])
+        self.f_Jdot_dq = f("Jdqd", [q, dq], [ca.jtimes(J @ dq, q, dq)])
+        self.f_points = f("points", [q], [ca.horzcat(*pts.values())], ["q"], ["P"])
+        self.point_names = list(pts)
+        self._build_com(dq, ddq)
+
+    @staticmethod
+    def _christoffel(M, q, dq):
+        n = q.shape[0]
+        dM = [ca.jacobian(M[:, j], q) for j in range(n)]  # dM[j][i, k] = dM_ij/dq_k
+        C = ca.SX.zeros(n, n)
+        for i in range(n):
+            for j in range(n):
+                C[i, j] = 0.5 * sum((dM[j][i, k] + dM[k][i, j] - dM[j][k, i]) * dq[k]
+                                    for k in range(n))
+        return C
+
+    def _build_com(self, dq, ddq):
+        p, q = self.p, self.q
+        mh = p.m[2:7]
+        c = sum(mh[k] * r for k, r in enumerate(self.body_pos)) / p.body_mass_kg
+        cd = ca.jtimes(c, q, dq)
+        cdd = ca.jtimes(cd, q, dq) + ca.jtimes(c, q, ddq)
+        self.com_expr = c
+        self.f_com = ca.Function("com", [q, dq, ddq], [c, cd, cdd])
+        # ground reaction on bodies 2..6 and its moment about the origin (surface, x = 0)
+        acc = [ca.jtimes(ca.jtimes(r, q, dq), q, dq) + ca.jtimes(r, q, ddq) for r in self.body_pos]
+        phidd = [0, ddq[1], ddq[2], ddq[3], ddq[4]]
+        F = sum(mh[k] * (acc[k] + ca.vertcat(0, p.g)) for k in range(5))
+        Mo = sum(mh[k] * (r[0] * (acc[k][1] + p.g) - r[1] * acc[k][0])
+                 + p.inertia[k + 2] * phidd[k] for k, r in enumerate(self.body_pos))
+        self.f_ground = ca.Function("ground", [q, dq, ddq], [F, Mo])
+
+    # --- actuation -------------------------------------------------------------------------
+    def joint_torques(self, q, dq, act):
+        """Net joint torques (4,): active - damping - stiffness (symbolic or numeric)."""
+        p = self.p
+        th, thd = relative_angles(q), relative_rates(dq)
+        gam = ca.vertcat(*[act[2 * j] * p.torque_max[2 * j] - act[2 * j + 1] * p.torque_max[2 * j + 1]
+                           for j in range(4)])
+        return gam - p.damping * thd - p.stiffness * (th - p.rest_angle)
+
+    @staticmethod
+    def generalised_forces(tau, f_b=0.0):
+        return ca.vertcat(f_b, tau[0] - tau[1], tau[1] - tau[2], tau[2] - tau[3], tau[3])
+
+    def activation_rate(self, u, a):
+        """De Groote et al. (2016) activation dynamics, 1/s."""
+        p = self.p
+        d = u - a
+        s = ca.tanh(p.eta * d)
+        return d * ((0.5 + 0.5 * s) / (p.t_act_s * (0.5 + 1.5 * a))
+                    + (0.5 + 1.5 * a) / p.t_deact_s * (0.5 - 0.5 * s))
+
+
+
+
+class Dynamics:
+    """Numeric forward dynamics for simulation: state x = (q, dq, a) (18,), controls u (8,).
+
+    ``mode`` "ss" (left foot free) or "ds" (left foot constrained, KKT system of the spec).
+    ``platform_acc`` None leaves the platform free (F_b = 0); a callable t -> m/s^2 prescribes it.
+    """
+
+    def __init__(self, model: Model, damping=True, actuated=True, baumgarte_per_s=0.0):
+        self.m, self.damping, self.actuated, self.alpha = model, damping, actuated, baumgarte_per_s
+        q, dq, a = model.q, model.dq, ca.SX.sym("a", 8)
+        tau = model.joint_torques(q, dq, a if actuated else ca.SX.zeros(8))
+        if not damping:
+            tau = tau + model.p.damping * relative_rates(dq)
+        Q = model.generalised_forces(tau)
+        self.f_rhs = ca.Function("rhs", [q, dq, a], [Q - model.cqd - model.G, model.M])
+
+    def accelerations(self, q, dq, a, mode="ss", pacc=None):
+        """Return (ddq (5,), lam (3,) or None)."""
+        rhs, M = (np.asarray(v) for v in self.f_rhs(q, dq, a))
+        rhs = rhs.ravel()
+        if mode == "ss" and pacc is None:
+            return np.linalg.solve(M, rhs), None
+        if mode == "ss":
+            ddq = np.empty(5)
+            ddq[0] = pacc
+            ddq[1:] = np.linalg.solve(M[1:, 1:], rhs[1:] - M[1:, 0] * pacc)
+            return ddq, None
+        J = np.asarray(self.m.f_J(q))
+        gam = -np.asarray(self.m.f_Jdot_dq(q, dq)).ravel()
+        if self.alpha:
+            gam -= 2 * self.alpha * J @ dq + self.alpha ** 2 * np.asarray(self.m.f_phi(q)).ravel()
+        if pacc is None:
+            K = np.block([[M, -J.T], [J, np.zeros((3, 3))]])
+            sol = np.linalg.solve(K, np.concatenate([rhs, gam]))
+            return sol[:5], sol[5:]
+        K = np.block([[M[1:, 1:], -J[:, 1:].T], [J[:, 1:], np.zeros((3, 3))]])
+        b = np.concatenate([rhs[1:] - M[1:, 0] * pacc, gam - J[:, 0] * pacc])
+        sol = np.linalg.solve(K, b)
+        return np.concatenate([[pacc], sol[:4]]), sol[4:]
+
+    def xdot(self, t, x, u, mode="ss", platform_acc=None):
+        q, dq, a = x[:5], x[5:10], x[10:18]
+        pacc = None if platform_acc is None else platform_acc(t)
+        ddq, _ = self.accelerations(q, dq, a, mode, pacc)
+        adot = np.asarray(self.m.activation_rate(ca.DM(u), ca.DM(a))).ravel()
+        return np.concatenate([dq, ddq, adot])
