@@ -79,7 +79,18 @@ ocp:
   cop_margin_m: 0.0001       # right-foot CoP inside the foot by >= this
   ankle_distance_min_m: 0.20
   left_foot_cop_in_ds: true  # left-foot contact torque limited by its CoP inside the foot
-  effort_weight: 0.0         # optional regulariser on excitations (0 = pure thesis objective)
+  # Regularisers. The thesis objective (initial velocity only) leaves the rest of the motion
+  # undetermined: a singular reduced Hessian makes IPOPT stall. A small effort and excitation
+  # smoothness term (objective is ~1 m/s; these add < 2e-3) makes solutions unique and removes
+  # bang-bang chatter between nodes. Set both to 0 for the pure thesis objective.
+  effort_weight: 1.0e-3        # x mean(u^2)
+  smoothness_weight: 1.0e-3    # x mean((u_k+1 - u_k)^2)
+  # Relative joint angular velocity bound (rad/s). Not in the thesis: without it the 1 kg left
+  # foot (I ~ 3e-3 kg m^2, 12000 rad/s^2 at peak ankle torque) is spun at ~400 rad/s between
+  # nodes and its discretised centripetal force "stops" 3 m/s of CoM velocity. 10 rad/s is a
+  # generous physiological limit; null disables it.
+  joint_velocity_max_rad_s: 10.0
+  initial_activation: free     # free (thesis: only q(t0) fixed) or zero
   ipopt:
     tol: 1.0e-8
     constr_viol_tol: 1.0e-9

@@ -103,6 +103,11 @@ def load_params(path: str | Path | None = None, overrides: dict | None = None) -
     for k, v in (overrides or {}).items():  # shallow "section.key" overrides, e.g. for tests
         sec, key = k.split(".", 1)
         cfg[sec][key] = v
+    return params_from_dict(cfg)
+
+
+def params_from_dict(cfg: dict) -> Params:
+    """:class:`Params` from an already parsed configuration dictionary."""
     seg, b, jt = derive_segments(cfg), cfg["body"], cfg["joints"]
     mgcz = b["mass_kg"] * b["gravity_m_s2"] * b["com_height_m"]
     j = [jt[k] for k in JOINT_KIND]

@@ -1,0 +1,171 @@
+"""Reference configurations (small NLP) and initial guesses for the collocation NLP."""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .collocation import CollocationOCP
+from .model import UPRIGHT, Dynamics, Model, relative_angles
+
+_REF_CACHE: dict = {}
+
+
+def reference_configuration(model: Model, cbar: float, contact: str, clearance_m: float = 0.002,
+                            ankle_distance_m: float = 0.201, rom_margin_rad: float = 1e-3
+                            ) -> np.ndarray:
+    """Posture ``q_ref`` (5,) whose CoM is at ``cbar``, closest to upright.
+
+    Regulariser: sum of squared relative joint angles (all zero when upright), subject to the CoM
+    position, the ranges of motion, no leg collision and either the double-support constraint
+    (``contact="ds"``: S, S') or the left foot >= ``clearance_m`` above the platform
+    (``contact="ss"``: S''). The platform coordinate is 0. The posture meets the ranges of motion,
+    clearance and ankle distance strictly (defaults: 1 mrad, 1 mm above the OCP's limits) so that
+    the OCP's path constraints are inactive at the fixed initial node.
+
+    Raises
+    ------
+    RuntimeError
+        If IPOPT does not converge (the category has no such posture).
+    """
+    key = (id(model), round(cbar, 9), contact)
+    if key in _REF_CACHE:
+        return _REF_CACHE[key].copy()
+    p = model.p
+    q = ca.SX.sym("q", 5)
+    com = model.f_com(q, ca.SX.zeros(5), ca.SX.zeros(5))[0]
+    P = model.f_points(q)
+    names = model.point_names
+    col = {n: P[:, i] for i, n in enumerate(names)}
+    target = -0.5 * p.foot_width_m + cbar * p.bos_width_m
+    g = [q[0], com[0] - target]
+    lbg, ubg = [0, 0], [0, 0]
+    th = relative_angles(q)
+    g.append(th)
+    lbg += list(p.rom_lo + rom_margin_rad)
+    ubg += list(p.rom_hi - rom_margin_rad)
+    d = col["ankle_l"] - col["ankle_r"]
+    g.append(ca.dot(d, d))
+    lbg.append(ankle_distance_m ** 2)
+    ubg.append(np.inf)
+    if contact == "ds":
+        g.append(model.f_phi(q))
+        lbg += [0, 0, 0]
+        ubg += [0, 0, 0]
+    else:
+        g.append(ca.vertcat(col["edge_l_a"][1], col["edge_l_b"][1]))
+        lbg += [clearance_m] * 2
+        ubg += [np.inf] * 2
+    solver = ca.nlpsol("qref", "ipopt", {"x": q, "f": ca.sumsqr(th), "g": ca.vertcat(*g)},
+                       {"ipopt": {"print_level": 0, "tol": 1e-12}, "print_time": False})
+    r = solver(x0=UPRIGHT, lbg=np.array(lbg, float), ubg=np.array(ubg, float))
+    if solver.stats()["return_status"] != "Solve_Succeeded":
+        raise RuntimeError(f"no reference configuration for cbar={cbar}, contact={contact}: "
+                           f"{solver.stats()['return_status']}")
+    qr = np.asarray(r["x"]).ravel()
+    _REF_CACHE[key] = qr
+    return qr.copy()
+
+
+def terminal_posture(model: Model) -> np.ndarray:
+    """Single stance on the right foot with the CoM over the right ankle (guess target)."""
+    return reference_configuration(model, 0.5 * model.p.foot_width_m / model.p.bos_width_m, "ss",
+                                   clearance_m=0.03)
+
+
+def resample_to_mesh(t_s: np.ndarray, values: np.ndarray, t_mesh: np.ndarray) -> np.ndarray:
+    """Resample a trajectory (rows = samples) to mesh times by cubic interpolation.
+
+    Parameters
+    ----------
+    t_s : (n,) sample times, s (increasing). values : (n, k) array. t_mesh : (N,) times, s;
+    the trajectory's time axis is scaled to span the mesh (as the thesis mapped a trial onto it).
+
+    Returns
+    -------
+    (N, k) array.
+    """
+    from scipy.interpolate import CubicSpline
+    t_s = np.asarray(t_s, float)
+    tau = (t_s - t_s[0]) / (t_s[-1] - t_s[0]) * (t_mesh[-1] - t_mesh[0]) + t_mesh[0]
+    return CubicSpline(tau, np.asarray(values, float), axis=0)(t_mesh)
+
+
+def guess_from_states(ocp: CollocationOCP, t, X, U, tds, tf) -> np.ndarray:
+    """Decision vector from node states/controls; accelerations by differentiation."""
+    X = np.asarray(X, float)
+    parts = {"X": X, "U": np.clip(U, 0, 1), "tds": tds, "tf": tf}
+    dd = np.gradient(X[5:10], t, axis=1, edge_order=1) if len(set(np.round(t, 12))) == len(t) \
+        else np.zeros((5, len(t)))
+    k0 = 0
+    for i, s in enumerate(ocp.mesh):
+        parts[f"A{i}"] = dd[1:, k0: k0 + s.n + 1]
+        if s.mode == "ds":  # static share of the body weight on the left foot
+            parts[f"L{i}"] = np.array([[0.0], [0.5 * ocp.model.p.body_mass_kg * ocp.model.p.g],
+                                       [0.0]])
+        k0 += s.n
+    return ocp.pack(parts)
+
+
+def interpolation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, act=0.1) -> np.ndarray:
+    """Linear path in joint space from ``q_ref`` to the single-stance terminal posture."""
+    t = ocp.node_times(tds if ocp.has_ds else 0.0, tf)
+    s = 0.5 - 0.5 * np.cos(np.pi * t / tf)        # smooth start and stop
+    qT = terminal_posture(ocp.model)
+    Q = q_ref[:, None] + (qT - q_ref)[:, None] * s[None]
+    Q[0] = [ocp.cond.platform_state(ti)[0] for ti in t]
+    dQ = np.gradient(Q, t, axis=1)
+    dQ[0] = [ocp.cond.platform_state(ti)[1] for ti in t]
+    X = np.vstack([Q, dQ, np.full((8, len(t)), act)])
+    return guess_from_states(ocp, t, X, np.full((8, len(t)), act), tds, tf)
+
+
+def simulation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, kp=300.0, kd=40.0,
+                     dq0=None) -> np.ndarray:
+    """Forward simulation of the model under a joint PD law towards the terminal posture.
+
+    The PD torque is mapped onto the excitation pairs (agonist/antagonist), so the guess is
+    dynamically consistent with the activation dynamics; double support for ``tds`` then single.
+    """
+    m, cond = ocp.model, ocp.cond
+    dyn = Dynamics(m)
+    th_T = np.asarray(relative_angles(terminal_posture(m))).ravel()
+    p = m.p
+
+    def control(x):
+        th = np.asarray(relative_angles(x[:5])).ravel()
+        thd = np.array([x[6], x[7] - x[6], x[8] - x[7], x[9] - x[8]])
+        gam = kp * (th_T - th) - kd * thd
+        u = np.zeros(8)
+        u[0::2] = np.clip(gam / p.torque_max[0::2], 0, 1)
+        u[1::2] = np.clip(-gam / p.torque_max[1::2], 0, 1)
+        return u
+
+    x0 = np.concatenate([q_ref, np.zeros(5) if dq0 is None else dq0, np.zeros(8)])
+    x0[5] = cond.v0_m_s
+    t_nodes = ocp.node_times(tds if ocp.has_ds else 0.0, tf)
+    X = np.empty((18, len(t_nodes)))
+    X[:, 0] = x0
+    mode = "ds" if ocp.has_ds else "ss"
+    for k in range(1, len(t_nodes)):
+        t0, t1 = t_nodes[k - 1], t_nodes[k]
+        if mode == "ds" and t0 >= tds - 1e-12:
+            mode = "ss"
+        if t1 > t0:
+            r = solve_ivp(lambda t, x: dyn.xdot(t, x, control(x), mode, cond.acceleration),
+                          (t0, t1), X[:, k - 1], rtol=1e-5, atol=1e-7)
+            X[:, k] = r.y[:, -1] if r.success and np.all(np.isfinite(r.y[:, -1])) else X[:, k - 1]
+        else:
+            X[:, k] = X[:, k - 1]
+        X[10:, k] = np.clip(X[10:, k], 0, 1)
+    U = np.stack([control(x) for x in X.T], axis=1)
+    return guess_from_states(ocp, t_nodes, X, U, tds, tf)
+
+
+def neighbour_guess(ocp: CollocationOCP, w_prev: np.ndarray, q_ref) -> np.ndarray:
+    """Warm start from a neighbouring point's solution, shifted onto the new ``q_ref``."""
+    V = ocp.unpack(np.asarray(w_prev, float))
+    dq = (np.asarray(q_ref) - V["X"][:5, 0])
+    V["X"] = V["X"].copy()
+    V["X"][:5] += dq[:, None] * np.linspace(1, 0, V["X"].shape[1])[None]
+    return ocp.pack(V)
