@@ -71,8 +71,14 @@ perturbation:     # leftward square-wave platform acceleration
 ocp:
   n_nodes: 29
   tf_bounds_s: [0.5, 2.0]
-  ds_intervals: 3            # mesh intervals of the double-support phase (free duration >= 0)
+  # Double -> single support: every point that starts with the left foot down is solved as
+  # (a) lift-off at t0 (allowed only if the released foot does not accelerate into the floor,
+  # the thesis' lambda_z < 0 switch) and (b) a double-support phase of free duration in
+  # [ds_min, ds_max] ending in lift-off; the better converged solution is kept.
+  ds_intervals: 3            # mesh intervals of the double-support phase in (b)
+  ds_min_duration_s: 0.02
   ds_max_duration_s: 0.3     # and never past (first platform event - 0.02 s)
+  ds_phase_starts: 1         # starts of (b) per point, warm-started from the best (a)
   baumgarte_per_s: 10.0      # DS acceleration-level constraint stabilisation (0 = none)
   foot_clearance_m: 0.001
   com_margin_m: 0.001        # terminal CoM inside the right foot by >= this

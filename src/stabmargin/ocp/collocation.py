@@ -43,9 +43,23 @@ class Solution:
 class CollocationOCP:
     """The NLP of one condition (built once, solved for many ``q_ref``/``beta``)."""
 
-    def __init__(self, model: Model, cond: Condition, ocp_cfg: dict):
+    def __init__(self, model: Model, cond: Condition, ocp_cfg: dict, ds_phase: bool = False):
+        """``ds_phase``: for points starting in double support, model a double-support phase of
+        free duration in [ds_min_duration_s, cap] before lift-off (False: lift-off at t0).
+
+        The free switch time is split into these two NLP structures because a zero-length
+        phase is degenerate: at tds = 0 "F_z >= 0 while held" and "the released foot does not
+        accelerate into the floor" can only hold together with F_z = 0 exactly, which wrongly
+        excludes every start where the foot would be pulled off at once. Both structures are
+        solved for such points and the better converged one is kept (fsr.solve_point).
+        """
         self.model, self.cond, self.cfg = model, cond, ocp_cfg
-        self.mesh: list[Segment] = build_mesh(cond, ocp_cfg["n_nodes"], ocp_cfg["ds_intervals"])
+        ds = cond.initial_contact == "ds" and ds_phase
+        self.mesh: list[Segment] = build_mesh(cond, ocp_cfg["n_nodes"],
+                                              ocp_cfg["ds_intervals"] if ds else 0)
+        # first single-support segment's start node if the left foot starts on the floor
+        self.liftoff_segment_start = (self.mesh[0].n if ds else 0) \
+            if cond.initial_contact == "ds" else -1
         self.N = sum(s.n for s in self.mesh) + 1
         self._layout()
         self._node_function()
@@ -150,7 +164,7 @@ class CollocationOCP:
             lbg.append(np.full(expr.shape[0], lo))
             ubg.append(np.full(expr.shape[0], hi))
 
-        k0, ss_nodes = 0, set()
+        k0, ss_nodes, liftoff = 0, set(), None
         for i, s in enumerate(self.mesh):
             h = (self._time(s.end, tds, tf) - self._time(s.start, tds, tf)) / s.n
             lam = V[f"L{i}"] if s.mode == "ds" else ca.SX.zeros(3, s.n + 1)
@@ -164,14 +178,16 @@ class CollocationOCP:
                 add(o[3], 0, np.inf, f"grf{i}")  # right-foot F_z >= 0 and CoP inside the foot
                 if s.mode == "ds":
                     add(o[2], 0, 0, "ds_acc")  # contact kept at acceleration level
-                    add(o[4], 0, np.inf, "left")  # left F_z >= 0, left CoP inside its foot
-                elif i > 0 and j == 0 and self.mesh[i - 1].mode == "ds":
-                    add(o[7], 0, np.inf, "liftoff")  # lift-off: no sole edge accelerates into the floor
+                    if j < s.n:  # unilateral contact before (not at) the switch
+                        add(o[4], 0, np.inf, "left")  # left F_z >= 0, left CoP inside its foot
+                elif j == 0 and k0 == self.liftoff_segment_start:
+                    # lift-off = thesis' switch rule: the foot leaves when holding it would need
+                    # a pulling (negative) normal force, i.e. no sole edge accelerates downwards
+                    add(o[7], 0, np.inf, "liftoff")
             if s.mode == "ss":
-                first = 1 if (i > 0 and self.mesh[i - 1].mode == "ds") else 0
+                first = 1 if k0 == self.liftoff_segment_start else 0
                 ss_nodes.update(range(k0 + first, k0 + s.n + 1))
-                if first:
-                    self._liftoff_node = k0 + 1
+                liftoff = k0 + 1 if first else liftoff
             k0 += s.n
         # state-only path constraints from node 1 on: node 0 is fixed to q_ref, which meets them
         # strictly (guesses.reference_configuration), and repeating them on fixed values would
@@ -180,7 +196,7 @@ class CollocationOCP:
             o = self.f_node(X[:, k], U[:, k], ca.SX.zeros(4), ca.SX.zeros(3), 0.0)
             add(o[5], cfg["ankle_distance_min_m"] ** 2, np.inf, "ankle")   # no leg collision
             if k in ss_nodes:  # left foot edges above the floor (the node after lift-off: >= 0)
-                lo = 0.0 if k == getattr(self, "_liftoff_node", -1) else cfg["foot_clearance_m"]
+                lo = 0.0 if k == liftoff else cfg["foot_clearance_m"]
                 add(o[6], lo, np.inf, "clear")
         for k in range(1, self.N):  # joint ranges of motion
             add(relative_angles(X[:5, k]), -np.inf, np.inf, "rom")
@@ -192,8 +208,9 @@ class CollocationOCP:
         # initial configuration and platform state
         add(X[:5, 0] - par[:5], 0, 0, "q0")
         add(X[5, 0], self.cond.v0_m_s, self.cond.v0_m_s, "v0")
-        if self.has_ds:
+        if self.cond.initial_contact == "ds":  # left foot at rest on the platform at t0
             add(self.model.f_J(X[:5, 0]) @ X[5:10, 0], 0, 0, "Jdq0")
+        if self.has_ds:
             add(tf - tds, 0.05, np.inf, "tss")
         if cfg.get("initial_activation", "free") == "zero":
             add(X[10:, 0], 0, 0)
@@ -242,7 +259,7 @@ class CollocationOCP:
         if self.has_ds:
             ev = self.cond.events()
             cap = min([self.cfg["ds_max_duration_s"]] + [e - 0.02 for e in ev])
-            setb("tds", [0], 0.0, cap)
+            setb("tds", [0], self.cfg.get("ds_min_duration_s", 0.02), cap)
         else:
             setb("tds", [0], 0.0, 0.0)
         return lo, hi

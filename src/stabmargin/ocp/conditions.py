@@ -90,10 +90,13 @@ class Segment:
 
 def build_mesh(cond: Condition, n_nodes: int, ds_intervals: int, tf_nominal: float = 1.0,
                tds_nominal: float = 0.05) -> list[Segment]:
-    """Split ``n_nodes - 1`` intervals over the segments (at least 2 per single-support piece)."""
+    """Split ``n_nodes - 1`` intervals over the segments (at least 2 per single-support piece).
+
+    ``ds_intervals = 0`` (or a single-support start) gives no double-support segment.
+    """
     segs, t0 = [], 0.0
     n_left = n_nodes - 1
-    if cond.initial_contact == "ds":
+    if cond.initial_contact == "ds" and ds_intervals > 0:
         segs.append(Segment("ds", cond.acceleration(0.0), ds_intervals, 0.0, "tds"))
         n_left -= ds_intervals
         t0 = "tds"

@@ -46,8 +46,6 @@ def hof_boundary(cbar, l_b_m: float, bound: str = "upper"):
 
 
 def _guess(ocp, name, q_ref, prev, trial):
-    if name == "neighbour":
-        return None if prev is None else G.neighbour_guess(ocp, prev, q_ref)
     if name == "trial":
         return trial
     tf = 0.6 if name.endswith("short") else 1.0
@@ -56,32 +54,57 @@ def _guess(ocp, name, q_ref, prev, trial):
     return G.simulation_guess(ocp, q_ref, tf=tf)
 
 
-def solve_point(ocp: CollocationOCP, cbar: float, bound: str, n_starts: int, prev=None,
-                trial=None) -> tuple[dict, object]:
-    """Multistart solve of one point; keep the best converged start (defects re-checked)."""
-    p = ocp.model.p
-    row = dict(condition=ocp.cond.name, category=ocp.cond.category, cbar=cbar, bound=bound,
+def _run_start(ocp, name, q_ref, beta, w0):
+    s = ocp.solve(w0, q_ref, beta, name)
+    if s.success:  # re-check the defects with the explicit ODE before trusting IPOPT
+        s.defect = explicit_defects(ocp, s.w)
+        s.success = s.defect < DEFECT_TOL
+        if not s.success:
+            s.status = "failed: explicit defects"
+    s.ocp = ocp
+    return s
+
+
+def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, trial=None,
+                ds_starts: int = 1) -> tuple[dict, tuple | None]:
+    """Multistart solve of one point; keep the best converged start.
+
+    ``ocps``: {"liftoff_t0": OCP, "ds_phase": OCP or None}. ``prev``: (ocp, w) of the nearest
+    solved neighbour. Starts of the lift-off-at-t0 structure come first (``n_starts`` of
+    START_ORDER, the neighbour first when there is one); then ``ds_starts`` starts of the
+    double-support-phase structure, warm-started from the best solution so far.
+    """
+    main = ocps["liftoff_t0"]
+    p = main.model.p
+    row = dict(condition=main.cond.name, category=main.cond.category, cbar=cbar, bound=bound,
                l_B_m=p.bos_width_m, hof_boundary_m=float(hof_boundary(cbar, p.bos_width_m, bound)))
     t0 = time.perf_counter()
     try:
-        q_ref = G.reference_configuration(ocp.model, cbar, ocp.cond.initial_contact)
+        q_ref = G.reference_configuration(main.model, cbar, main.cond.initial_contact)
     except RuntimeError as exc:
         row.update(status="failed: no reference configuration", success=False, note=str(exc),
                    wall_time_s=time.perf_counter() - t0, starts_tried=0, starts_converged=0)
         return row, None
+    beta = 1.0 if bound == "upper" else -1.0
     names = (["trial"] if trial is not None else []) + \
         [n for n in START_ORDER if n != "neighbour" or prev is not None]
-    beta = 1.0 if bound == "upper" else -1.0
     sols = []
     for name in names[:n_starts]:
-        w0 = _guess(ocp, name, q_ref, prev, trial)
-        s = ocp.solve(w0, q_ref, beta, name)
-        if s.success:
-            s.defect = explicit_defects(ocp, s.w)
-            s.success = s.defect < DEFECT_TOL
-            if not s.success:
-                s.status = "failed: explicit defects"
-        sols.append(s)
+        if name == "neighbour":
+            w0 = G.transfer_guess(prev[0], prev[1], main)
+            w0 = G.neighbour_guess(main, w0, q_ref)
+        else:
+            w0 = _guess(main, name, q_ref, None, trial)
+        sols.append(_run_start(main, name, q_ref, beta, w0))
+    ds = ocps.get("ds_phase")
+    for k in range(ds_starts if ds is not None else 0):
+        good = [s for s in sols if s.success]
+        if good and k == 0:
+            b = min(good, key=lambda s: s.objective)
+            w0, name = G.neighbour_guess(ds, G.transfer_guess(b.ocp, b.w, ds), q_ref), "ds:best"
+        else:
+            w0, name = G.interpolation_guess(ds, q_ref, tf=1.0 - 0.3 * k), f"ds:interp{k}"
+        sols.append(_run_start(ds, name, q_ref, beta, w0))
     good = [s for s in sols if s.success]
     best = min(good, key=lambda s: s.objective) if good else \
         min(sols, key=lambda s: s.max_violation)
@@ -91,36 +114,46 @@ def solve_point(ocp: CollocationOCP, cbar: float, bound: str, n_starts: int, pre
                defect_max=getattr(best, "defect", np.nan),
                rel_velocity_m_s=rel if best.success else np.nan,
                boundary_m=rel / p.omega0_per_s if best.success else np.nan,
-               tf_s=best.traj["tf"], t_switch_s=best.traj["tds"] if ocp.has_ds else np.nan,
+               tf_s=best.traj["tf"], t_switch_s=best.traj["tds"] if best.ocp.has_ds else 0.0,
                winning_start=best.start if best.success else "",
                starts_tried=len(sols), starts_converged=len(good),
                converged_starts=";".join(s.start for s in good),
                wall_time_s=time.perf_counter() - t0)
-    return row, (best.w if best.success else None)
+    if main.cond.initial_contact == "ss":
+        row["t_switch_s"] = np.nan
+    return row, ((best.ocp, best.w) if best.success else None)
 
 
 def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None) -> list[dict]:
-    """Solve the points of one condition (one NLP build; warm starts along increasing cbar).
+    """Solve the points of one condition (NLPs built once; warm starts from the nearest solved
+    neighbour, sweeping outwards from the grid point closest to the seed cbar).
 
     ``cfg`` is the parsed YAML (``load_params().raw``); ``cbars``/``bounds`` select a batch.
     """
     model = Model(params_from_dict(cfg))
     cond = make_condition(name, cfg)
-    ocp = CollocationOCP(model, cond, cfg["ocp"])
+    ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"])}
+    ds_starts = cfg["ocp"].get("ds_phase_starts", 1) if cond.initial_contact == "ds" else 0
+    if ds_starts:
+        ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True)
     n_starts = n_starts or cfg["fsr"]["starts_per_point"]
     tasks = [t for t in fsr_tasks(cfg, [name])
              if (cbars is None or any(abs(t[1] - c) < 1e-9 for c in cbars))
              and (bounds is None or t[2] in bounds)]
+    seed = 0.5 if cond.category == "S" else 1.0
     rows = []
     for bound in ("upper", "lower"):
-        prev = None
-        for _, cb, b in sorted(t for t in tasks if t[2] == bound):  # neighbours: cbar order
-            row, w = solve_point(ocp, cb, b, n_starts, prev)
+        solved = {}
+        for _, cb, b in sorted((t for t in tasks if t[2] == bound),
+                               key=lambda t: (abs(t[1] - seed), t[1])):
+            near = min(solved, key=lambda c: abs(c - cb)) if solved else None
+            row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), ds_starts=ds_starts)
             rows.append(row)
-            prev = w if w is not None else prev
-    if name in ("S",) and (bounds is None or "lower" in bounds):
+            if sol is not None:
+                solved[cb] = sol
+    if cond.category == "S" and name == "S" and (bounds is None or "lower" in bounds):
         rows += [_defined_lower(model.p, cb, name) for cb in sorted({t[1] for t in tasks})]
-    return rows
+    return sorted(rows, key=lambda r: (r["bound"], r["cbar"]))
 
 
 def _defined_lower(p, cbar, name):

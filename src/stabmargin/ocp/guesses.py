@@ -67,10 +67,37 @@ def reference_configuration(model: Model, cbar: float, contact: str, clearance_m
     return qr.copy()
 
 
-def terminal_posture(model: Model) -> np.ndarray:
-    """Single stance on the right foot with the CoM over the right ankle (guess target)."""
-    return reference_configuration(model, 0.5 * model.p.foot_width_m / model.p.bos_width_m, "ss",
-                                   clearance_m=0.03)
+def terminal_posture(model: Model, with_activation: bool = False):
+    """Static right single stance (CoM inside the right foot, left foot >= 3 mm up), least
+    squared activation; the guesses' target. The hip abductors (96.75 N m) cannot hold a level
+    pelvis on one leg in this model, so the posture leans the trunk over the stance hip.
+
+    Returns ``q`` (5,), or ``(q, a)`` with the static activations (8,) if ``with_activation``.
+    """
+    key = (id(model), "terminal")
+    if key not in _REF_CACHE:
+        p = model.p
+        q, a = ca.SX.sym("q", 5), ca.SX.sym("a", 8)
+        tau = model.joint_torques(q, ca.SX.zeros(5), a)
+        res = (model.f_G(q) - model.generalised_forces(tau))[1:]
+        P = model.f_points(q)
+        col = {n: P[:, i] for i, n in enumerate(model.point_names)}
+        c = model.f_com(q, ca.SX.zeros(5), ca.SX.zeros(5))[0]
+        d = col["ankle_l"] - col["ankle_r"]
+        g = ca.vertcat(q[0], res, c[0], relative_angles(q), col["edge_l_a"][1],
+                       col["edge_l_b"][1], ca.dot(d, d))
+        half = 0.5 * p.foot_width_m - 0.005
+        lbg = np.r_[0, [0] * 4, -half, p.rom_lo + 1e-3, 3e-3, 3e-3, 0.21 ** 2]
+        ubg = np.r_[0, [0] * 4, half, p.rom_hi - 1e-3, np.inf, np.inf, np.inf]
+        solver = ca.nlpsol("stance", "ipopt", {"x": ca.vertcat(q, a), "f": ca.sumsqr(a), "g": g},
+                           {"ipopt": {"print_level": 0}, "print_time": False})
+        r = solver(x0=np.r_[UPRIGHT, [0.3] * 8], lbx=np.r_[[-10] * 5, [0] * 8],
+                   ubx=np.r_[[10] * 5, [1] * 8], lbg=lbg, ubg=ubg)
+        if solver.stats()["return_status"] != "Solve_Succeeded":
+            raise RuntimeError("no static single stance on the right foot")
+        _REF_CACHE[key] = np.asarray(r["x"]).ravel()
+    x = _REF_CACHE[key]
+    return (x[:5].copy(), x[5:].copy()) if with_activation else x[:5].copy()
 
 
 def resample_to_mesh(t_s: np.ndarray, values: np.ndarray, t_mesh: np.ndarray) -> np.ndarray:
@@ -111,13 +138,14 @@ def interpolation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, act=0.1) -
     """Linear path in joint space from ``q_ref`` to the single-stance terminal posture."""
     t = ocp.node_times(tds if ocp.has_ds else 0.0, tf)
     s = 0.5 - 0.5 * np.cos(np.pi * t / tf)        # smooth start and stop
-    qT = terminal_posture(ocp.model)
+    qT, aT = terminal_posture(ocp.model, with_activation=True)
     Q = q_ref[:, None] + (qT - q_ref)[:, None] * s[None]
     Q[0] = [ocp.cond.platform_state(ti)[0] for ti in t]
     dQ = np.gradient(Q, t, axis=1)
     dQ[0] = [ocp.cond.platform_state(ti)[1] for ti in t]
-    X = np.vstack([Q, dQ, np.full((8, len(t)), act)])
-    return guess_from_states(ocp, t, X, np.full((8, len(t)), act), tds, tf)
+    A = act + (aT - act)[:, None] * s[None]
+    X = np.vstack([Q, dQ, A])
+    return guess_from_states(ocp, t, X, A, tds, tf)
 
 
 def simulation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, kp=300.0, kd=40.0,
@@ -169,3 +197,17 @@ def neighbour_guess(ocp: CollocationOCP, w_prev: np.ndarray, q_ref) -> np.ndarra
     V["X"] = V["X"].copy()
     V["X"][:5] += dq[:, None] * np.linspace(1, 0, V["X"].shape[1])[None]
     return ocp.pack(V)
+
+
+def transfer_guess(ocp_from: CollocationOCP, w: np.ndarray, ocp_to: CollocationOCP) -> np.ndarray:
+    """Map a solution of one NLP structure onto another's mesh (linear in time)."""
+    V = ocp_from.unpack(np.asarray(w, float))
+    tds, tf = float(V["tds"][0, 0]), float(V["tf"][0, 0])
+    t_from = ocp_from.node_times(tds, tf)
+    lo, hi = ocp_to.lbw[ocp_to.blocks["tds"][0]], ocp_to.ubw[ocp_to.blocks["tds"][0]]
+    tds_to = float(np.clip(tds, lo, hi))
+    t_to = ocp_to.node_times(tds_to, tf)
+    tu, iu = np.unique(t_from, return_index=True)
+    X = np.array([np.interp(t_to, tu, row[iu]) for row in V["X"]])
+    U = np.array([np.interp(t_to, tu, row[iu]) for row in V["U"]])
+    return guess_from_states(ocp_to, t_to, X, U, tds_to, tf)

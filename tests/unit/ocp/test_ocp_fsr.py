@@ -1,0 +1,89 @@
+"""FSR outputs: Hof's FSR, task list, continuous spline, failed points, CLI batch + combine."""
+import argparse
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from stabmargin.ocp import cli
+from stabmargin.ocp.fsr import continuous_fsr, fsr_tasks, hof_boundary, solve_condition
+from stabmargin.ocp.guesses import resample_to_mesh
+from stabmargin.ocp.model import load_params
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_params()
+
+
+def test_hof_fsr_is_exact(params):
+    """xCoM = c + cdot/omega0 lands exactly on the right (upper) / left (lower) BoS boundary."""
+    l_b, w0 = params.bos_width_m, params.omega0_per_s
+    b_r = -0.5 * params.foot_width_m
+    cbar = np.random.default_rng(0).uniform(0, 1.5, 50)
+    c = b_r + cbar * l_b
+    for bound, edge in (("upper", b_r), ("lower", b_r + l_b)):
+        cdot = w0 * hof_boundary(cbar, l_b, bound)
+        assert np.abs(c + cdot / w0 - edge).max() < 1e-15
+    assert l_b == pytest.approx(params.stance_width_m + params.foot_width_m)
+
+
+def test_study_has_27_nlps(params):
+    tasks = fsr_tasks(params.raw)
+    assert len(tasks) == 27
+    assert {t[0] for t in tasks if t[2] == "lower"} == {"S_left", "S_right"}
+
+
+def test_continuous_fsr_leaves_out_failed_points():
+    cb = [0.0, 0.25, 0.5, 0.75, 1.0]
+    rows = [dict(condition="S", bound="upper", cbar=c, boundary_m=-0.5 * c - 0.02, success=True)
+            for c in cb]
+    rows[2].update(success=False, boundary_m=99.0)   # a failed point with garbage must not leak
+    with pytest.warns(UserWarning, match="failed points left out"):
+        out = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
+    assert len(out["cbar"]) == 101 and out["cbar"][-1] == pytest.approx(1.0)
+    assert np.allclose(out["S"], -0.5 * out["cbar"] - 0.02, atol=1e-12)   # linear data, exact
+    assert np.allclose(out["Hof"], -out["cbar"] * 0.443)
+
+
+def test_resample_trial_to_mesh():
+    t = np.linspace(0, 3.0, 301)
+    y = np.column_stack([np.sin(t), t ** 2])
+    mesh = np.linspace(0.0, 1.5, 29)
+    r = resample_to_mesh(t, y, mesh)
+    assert r.shape == (29, 2)
+    assert np.allclose(r[:, 0], np.sin(mesh * 2.0), atol=1e-6)   # time axis scaled to the mesh
+    assert r[0, 1] == pytest.approx(0.0) and r[-1, 1] == pytest.approx(9.0)
+
+
+def test_failed_point_is_marked_and_excluded(params):
+    cfg = load_params().raw
+    cfg["ocp"]["ipopt"]["max_iter"] = 2
+    rows = solve_condition("S_right", cfg, cbars=[1.0], bounds=["upper"], n_starts=1)
+    assert len(rows) == 1 and not rows[0]["success"]
+    assert np.isnan(rows[0]["boundary_m"]) and rows[0]["winning_start"] == ""
+
+
+def test_cli_solve_batch_and_combine(tmp_path):
+    ap = argparse.ArgumentParser()
+    cli.add_parser(ap.add_subparsers(dest="command"))
+    out = tmp_path / "batch.csv"
+    args = ap.parse_args(["fsr", "solve", "--condition", "S_right", "--cbar", "1.0",
+                          "--bound", "upper", "--starts", "1", "--out", str(out)])
+    code = args.func(args)
+    df = pd.read_csv(out)
+    assert list(df.columns) == cli.COLUMNS and len(df) == 1
+    row = df.iloc[0]
+    assert code == (0 if row["success"] else 3)
+    if row["success"]:
+        assert row["status"] == "Solve_Succeeded" and row["defect_max"] < 1e-6
+        assert row["boundary_m"] == pytest.approx(row["rel_velocity_m_s"] / 2.74)
+    args = ap.parse_args(["fsr", "combine", str(out), "--out-dir", str(tmp_path / "fsr")])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert args.func(args) == 0
+    pts = pd.read_csv(tmp_path / "fsr" / "fsr_points.csv")
+    cont = pd.read_csv(tmp_path / "fsr" / "fsr_continuous.csv")
+    assert len(pts) == 1 and {"cbar", "Hof", "S", "Pmid", "Ppeak", "l_B_m"} <= set(cont.columns)
+    assert cont["S"].isna().all()    # no S points in this batch: never invented
