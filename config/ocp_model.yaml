@@ -81,6 +81,9 @@ ocp:
   ds_phase_starts: 1         # starts of (b) per point, warm-started from the best (a)
   baumgarte_per_s: 10.0      # DS acceleration-level constraint stabilisation (0 = none)
   foot_clearance_m: 0.001
+  # After lift-off the 1 mm clearance is required as clearance*(1 - exp(-(t - t_lift)/tau)):
+  # >= 0 (no penetration) at once, 0.95 mm after 3 tau. 0 = full clearance from the 2nd node.
+  clearance_time_constant_s: 0.03
   com_margin_m: 0.001        # terminal CoM inside the right foot by >= this
   cop_margin_m: 0.0001       # right-foot CoP inside the foot by >= this
   ankle_distance_min_m: 0.20
@@ -101,7 +104,7 @@ ocp:
     tol: 1.0e-8
     constr_viol_tol: 1.0e-9
     acceptable_iter: 0       # no "acceptable" early exit: only Solve_Succeeded counts
-    max_iter: 1500
+    max_iter: 400            # converged points need < 250; failures stop early
     mu_strategy: adaptive
     print_level: 0
 
@@ -110,6 +113,7 @@ fsr:
   cbar_single: [1.00, 1.25, 1.50]
   cbar_perturbation: [0.0, 0.25, 0.50, 0.75, 1.00]
   starts_per_point: 3
+  sweep_seed_cbar: 1.0       # warm-start sweep starts here and moves away (then a retry pass)
   continuous_step: 0.01
   workers: 2
   seed: 0

@@ -106,6 +106,14 @@ class CollocationOCP:
             t += list(a + (b - a) * np.arange(1, s.n + 1) / s.n)
         return np.array(t)
 
+    def _node_time_expr(self, tds, tf) -> list:
+        """Node times as expressions of the decision variables (same rule as node_times)."""
+        t = [0.0]
+        for s in self.mesh:
+            a, b = self._time(s.start, tds, tf), self._time(s.end, tds, tf)
+            t += [a + (b - a) * j / s.n for j in range(1, s.n + 1)]
+        return t
+
     @staticmethod
     def _time(tag, tds, tf):
         return tds if tag == "tds" else tf if tag == "tf" else tag
@@ -192,12 +200,22 @@ class CollocationOCP:
         # state-only path constraints from node 1 on: node 0 is fixed to q_ref, which meets them
         # strictly (guesses.reference_configuration), and repeating them on fixed values would
         # make active constraints linearly dependent (LICQ failure, unbounded multipliers).
+        t_nodes = self._node_time_expr(tds, tf)
+        t_lift = tds if self.has_ds else 0.0
+        tau = cfg.get("clearance_time_constant_s", 0.0)
         for k in range(1, self.N):
             o = self.f_node(X[:, k], U[:, k], ca.SX.zeros(4), ca.SX.zeros(3), 0.0)
             add(o[5], cfg["ankle_distance_min_m"] ** 2, np.inf, "ankle")   # no leg collision
-            if k in ss_nodes:  # left foot edges above the floor (the node after lift-off: >= 0)
-                lo = 0.0 if k == liftoff else cfg["foot_clearance_m"]
-                add(o[6], lo, np.inf, "clear")
+            if k in ss_nodes:  # left foot edges above the floor
+                clear = cfg["foot_clearance_m"]
+                if self.liftoff_segment_start >= 0 and tau > 0:
+                    # after lift-off the required clearance ramps up: >= 0 at once, 1 mm after
+                    # a few tau. A fixed "1 mm at the 2nd node" would demand mesh-dependent
+                    # (tf-dependent) foot accelerations the hip torques cannot produce.
+                    clear = clear * (1 - ca.exp(-(t_nodes[k] - t_lift) / tau))
+                elif k == liftoff:
+                    clear = 0.0
+                add(o[6] - clear, 0.0, np.inf, "clear")
         for k in range(1, self.N):  # joint ranges of motion
             add(relative_angles(X[:5, k]), -np.inf, np.inf, "rom")
             lbg[-1], ubg[-1] = p.rom_lo.copy(), p.rom_hi.copy()

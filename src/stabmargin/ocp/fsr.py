@@ -140,17 +140,33 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
     tasks = [t for t in fsr_tasks(cfg, [name])
              if (cbars is None or any(abs(t[1] - c) < 1e-9 for c in cbars))
              and (bounds is None or t[2] in bounds)]
-    seed = 0.5 if cond.category == "S" else 1.0
+    # Sweep from the grid end that converges most easily (large cbar: the body is already
+    # moving towards the stance foot) towards the other end, each point warm-started from its
+    # nearest solved neighbour; then one retry pass for failed points whose neighbours solved.
+    seed = cfg["fsr"].get("sweep_seed_cbar", 1.0)
     rows = []
     for bound in ("upper", "lower"):
-        solved = {}
-        for _, cb, b in sorted((t for t in tasks if t[2] == bound),
-                               key=lambda t: (abs(t[1] - seed), t[1])):
+        solved, by_cb = {}, {}
+        todo = sorted((t for t in tasks if t[2] == bound), key=lambda t: (abs(t[1] - seed), t[1]))
+        for _, cb, b in todo:
             near = min(solved, key=lambda c: abs(c - cb)) if solved else None
             row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), ds_starts=ds_starts)
-            rows.append(row)
+            by_cb[cb] = row
             if sol is not None:
-                solved[cb] = sol
+                solved[cb], row["neighbour_cbar"] = sol, near
+        for _, cb, b in todo:  # retry pass
+            near = min((c for c in solved if c != cb), key=lambda c: abs(c - cb), default=None)
+            if by_cb[cb]["success"] or near is None or not by_cb[cb].get("starts_tried"):
+                continue
+            row, sol = solve_point(ocps, cb, b, 1, solved[near], ds_starts=0)
+            row["starts_tried"] += by_cb[cb]["starts_tried"]
+            row["wall_time_s"] += by_cb[cb]["wall_time_s"]
+            if sol is not None:
+                solved[cb], by_cb[cb] = sol, row
+            else:
+                by_cb[cb]["starts_tried"] = row["starts_tried"]
+                by_cb[cb]["wall_time_s"] = row["wall_time_s"]
+        rows += list(by_cb.values())
     if cond.category == "S" and name == "S" and (bounds is None or "lower" in bounds):
         rows += [_defined_lower(model.p, cb, name) for cb in sorted({t[1] for t in tasks})]
     return sorted(rows, key=lambda r: (r["bound"], r["cbar"]))

@@ -58,13 +58,32 @@ def reference_configuration(model: Model, cbar: float, contact: str, clearance_m
         ubg += [np.inf] * 2
     solver = ca.nlpsol("qref", "ipopt", {"x": q, "f": ca.sumsqr(th), "g": ca.vertcat(*g)},
                        {"ipopt": {"print_level": 0, "tol": 1e-12}, "print_time": False})
-    r = solver(x0=UPRIGHT, lbg=np.array(lbg, float), ubg=np.array(ubg, float))
-    if solver.stats()["return_status"] != "Solve_Succeeded":
-        raise RuntimeError(f"no reference configuration for cbar={cbar}, contact={contact}: "
-                           f"{solver.stats()['return_status']}")
-    qr = np.asarray(r["x"]).ravel()
+    best = None
+    for x0 in _posture_starts(cbar):  # small multistart: the NLP is non-convex for cbar > 1
+        r = solver(x0=x0, lbg=np.array(lbg, float), ubg=np.array(ubg, float))
+        if solver.stats()["return_status"] == "Solve_Succeeded" and \
+                (best is None or float(r["f"]) < float(best["f"])):
+            best = r
+    if best is None:
+        raise RuntimeError(f"no reference configuration for cbar={cbar}, contact={contact} "
+                           f"within the ranges of motion (IPOPT, {len(_posture_starts(cbar))} starts)")
+    qr = np.asarray(best["x"]).ravel()
     _REF_CACHE[key] = qr
     return qr.copy()
+
+
+def _posture_starts(cbar):
+    """Upright plus leaning postures (legs tilted towards the CoM target, left leg abducted)."""
+    lean = np.clip(cbar - 0.5, -0.6, 1.2) * 0.5
+    out = [UPRIGHT.copy()]
+    for k, abd in ((1.0, 0.0), (1.0, 0.4), (0.5, 0.6)):
+        q = UPRIGHT.copy()
+        q[1] -= k * lean
+        q[2] += 0.2 * lean
+        q[3] = q[2] - np.pi / 2 + abd * np.sign(lean or 1.0)
+        q[4] = q[3]
+        out.append(q)
+    return out
 
 
 def terminal_posture(model: Model, with_activation: bool = False):

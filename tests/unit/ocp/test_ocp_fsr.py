@@ -87,3 +87,29 @@ def test_cli_solve_batch_and_combine(tmp_path):
     cont = pd.read_csv(tmp_path / "fsr" / "fsr_continuous.csv")
     assert len(pts) == 1 and {"cbar", "Hof", "S", "Pmid", "Ppeak", "l_B_m"} <= set(cont.columns)
     assert cont["S"].isna().all()    # no S points in this batch: never invented
+
+
+@pytest.mark.parametrize("cbar, contact", [(0.25, "ds"), (1.0, "ds"), (1.25, "ss")])
+def test_reference_configuration(params, cbar, contact):
+    from stabmargin.ocp.guesses import reference_configuration
+    from stabmargin.ocp.model import Model, relative_angles
+    m = Model(params)
+    q = reference_configuration(m, cbar, contact)
+    c = np.asarray(m.f_com(q, np.zeros(5), np.zeros(5))[0]).ravel()
+    assert (c[0] + 0.5 * params.foot_width_m) / params.bos_width_m == pytest.approx(cbar, abs=1e-9)
+    th = np.asarray(relative_angles(q)).ravel()
+    assert np.all(th >= params.rom_lo) and np.all(th <= params.rom_hi)
+    pts = np.asarray(m.f_points(q))
+    z_edges = pts[1, [m.point_names.index("edge_l_a"), m.point_names.index("edge_l_b")]]
+    if contact == "ds":
+        assert np.abs(np.asarray(m.f_phi(q))).max() < 1e-9
+    else:
+        assert z_edges.min() >= 0.001
+
+
+def test_left_stance_beyond_rom_is_reported(params):
+    """In double support the left ankle's eversion range (0.34 rad) caps cbar near 1.07."""
+    from stabmargin.ocp.guesses import reference_configuration
+    from stabmargin.ocp.model import Model
+    with pytest.raises(RuntimeError, match="no reference configuration"):
+        reference_configuration(Model(params), 1.25, "ds")
