@@ -1,0 +1,229 @@
+"""Feasible stability regions over conditions x cbar x bound, Hof's FSR, continuous FSR.
+
+Boundaries are reported as the extrapolated velocity ``(cdot - pdot_x)(t0) / omega0`` in metres,
+negative = rightward. ``bound="upper"`` is the most rightward velocity that can still be stopped
+(beta = +1); ``"lower"`` (S', S'' only) the least rightward one that avoids a fall to the left
+(beta = -1). For S-type points with 0 <= cbar <= 1 the lower boundary is 0 by definition (rows
+with status ``defined``).
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import time
+import warnings
+
+import numpy as np
+from scipy.interpolate import CubicSpline, interp1d
+
+from . import guesses as G
+from .collocation import CollocationOCP
+from .conditions import make_condition
+from .model import Model, params_from_dict
+from .verify import explicit_defects
+
+CONDITIONS = ("S", "S_left", "S_right", "Pmid", "Ppeak")
+START_ORDER = ("neighbour", "interp", "sim", "interp_short", "sim_short")
+DEFECT_TOL = 1e-6
+
+
+def fsr_tasks(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, float, str]]:
+    """All (condition, cbar, bound) NLPs of the study (27 with the default grids)."""
+    f = cfg["fsr"]
+    tasks = []
+    for c in conditions:
+        if c in ("S_left", "S_right"):
+            tasks += [(c, cb, b) for b in ("upper", "lower") for cb in f["cbar_single"]]
+        else:
+            grid = f["cbar_S"] if c == "S" else f["cbar_perturbation"]
+            tasks += [(c, cb, "upper") for cb in grid]
+    return tasks
+
+
+def hof_boundary(cbar, l_b_m: float, bound: str = "upper"):
+    """Hof (2005) FSR: the xCoM just reaches the right (upper) or left (lower) BoS boundary, m."""
+    cbar = np.asarray(cbar, float)
+    return -cbar * l_b_m if bound == "upper" else (1.0 - cbar) * l_b_m
+
+
+def _guess(ocp, name, q_ref, prev, trial):
+    if name == "trial":
+        return trial
+    tf = 0.6 if name.endswith("short") else 1.0
+    if name.startswith("interp"):
+        return G.interpolation_guess(ocp, q_ref, tf=tf)
+    return G.simulation_guess(ocp, q_ref, tf=tf)
+
+
+def _run_start(ocp, name, q_ref, beta, w0):
+    s = ocp.solve(w0, q_ref, beta, name)
+    if s.success:  # re-check the defects with the explicit ODE before trusting IPOPT
+        s.defect = explicit_defects(ocp, s.w)
+        s.success = s.defect < DEFECT_TOL
+        if not s.success:
+            s.status = "failed: explicit defects"
+    s.ocp = ocp
+    return s
+
+
+def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, trial=None,
+                ds_starts: int = 1) -> tuple[dict, tuple | None]:
+    """Multistart solve of one point; keep the best converged start.
+
+    ``ocps``: {"liftoff_t0": OCP, "ds_phase": OCP or None}. ``prev``: (ocp, w) of the nearest
+    solved neighbour. Starts of the lift-off-at-t0 structure come first (``n_starts`` of
+    START_ORDER, the neighbour first when there is one); then ``ds_starts`` starts of the
+    double-support-phase structure, warm-started from the best solution so far.
+    """
+    main = ocps["liftoff_t0"]
+    p = main.model.p
+    row = dict(condition=main.cond.name, category=main.cond.category, cbar=cbar, bound=bound,
+               l_B_m=p.bos_width_m, hof_boundary_m=float(hof_boundary(cbar, p.bos_width_m, bound)))
+    t0 = time.perf_counter()
+    try:
+        q_ref = G.reference_configuration(main.model, cbar, main.cond.initial_contact)
+    except RuntimeError as exc:
+        row.update(status="failed: no reference configuration", success=False, note=str(exc),
+                   wall_time_s=time.perf_counter() - t0, starts_tried=0, starts_converged=0)
+        return row, None
+    beta = 1.0 if bound == "upper" else -1.0
+    names = (["trial"] if trial is not None else []) + \
+        [n for n in START_ORDER if n != "neighbour" or prev is not None]
+    sols = []
+    for name in names[:n_starts]:
+        if name == "neighbour":
+            w0 = G.transfer_guess(prev[0], prev[1], main)
+            w0 = G.neighbour_guess(main, w0, q_ref)
+        else:
+            w0 = _guess(main, name, q_ref, None, trial)
+        sols.append(_run_start(main, name, q_ref, beta, w0))
+    ds = ocps.get("ds_phase")
+    for k in range(ds_starts if ds is not None else 0):
+        good = [s for s in sols if s.success]
+        if good and k == 0:
+            b = min(good, key=lambda s: s.objective)
+            w0, name = G.neighbour_guess(ds, G.transfer_guess(b.ocp, b.w, ds), q_ref), "ds:best"
+        else:
+            w0, name = G.interpolation_guess(ds, q_ref, tf=1.0 - 0.3 * k), f"ds:interp{k}"
+        sols.append(_run_start(ds, name, q_ref, beta, w0))
+    good = [s for s in sols if s.success]
+    best = min(good, key=lambda s: s.objective) if good else \
+        min(sols, key=lambda s: s.max_violation)
+    rel = best.traj["rel_vel0_m_s"]
+    row.update(status=best.status, success=best.success, iterations=best.iterations,
+               objective=best.objective, max_violation=best.max_violation,
+               defect_max=getattr(best, "defect", np.nan),
+               rel_velocity_m_s=rel if best.success else np.nan,
+               boundary_m=rel / p.omega0_per_s if best.success else np.nan,
+               tf_s=best.traj["tf"], t_switch_s=best.traj["tds"] if best.ocp.has_ds else 0.0,
+               winning_start=best.start if best.success else "",
+               starts_tried=len(sols), starts_converged=len(good),
+               converged_starts=";".join(s.start for s in good),
+               wall_time_s=time.perf_counter() - t0)
+    if main.cond.initial_contact == "ss":
+        row["t_switch_s"] = np.nan
+    return row, ((best.ocp, best.w) if best.success else None)
+
+
+def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None) -> list[dict]:
+    """Solve the points of one condition (NLPs built once; warm starts from the nearest solved
+    neighbour, sweeping outwards from the grid point closest to the seed cbar).
+
+    ``cfg`` is the parsed YAML (``load_params().raw``); ``cbars``/``bounds`` select a batch.
+    """
+    model = Model(params_from_dict(cfg))
+    cond = make_condition(name, cfg)
+    ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"])}
+    ds_starts = cfg["ocp"].get("ds_phase_starts", 1) if cond.initial_contact == "ds" else 0
+    if ds_starts:
+        ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True)
+    n_starts = n_starts or cfg["fsr"]["starts_per_point"]
+    tasks = [t for t in fsr_tasks(cfg, [name])
+             if (cbars is None or any(abs(t[1] - c) < 1e-9 for c in cbars))
+             and (bounds is None or t[2] in bounds)]
+    # Sweep from the grid end that converges most easily (large cbar: the body is already
+    # moving towards the stance foot) towards the other end, each point warm-started from its
+    # nearest solved neighbour; then one retry pass for failed points whose neighbours solved.
+    seed = cfg["fsr"].get("sweep_seed_cbar", 1.0)
+    rows = []
+    for bound in ("upper", "lower"):
+        solved, by_cb = {}, {}
+        todo = sorted((t for t in tasks if t[2] == bound), key=lambda t: (abs(t[1] - seed), t[1]))
+        for _, cb, b in todo:
+            near = min(solved, key=lambda c: abs(c - cb)) if solved else None
+            row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), ds_starts=ds_starts)
+            by_cb[cb] = row
+            if sol is not None:
+                solved[cb], row["neighbour_cbar"] = sol, near
+        for _, cb, b in todo:  # retry pass
+            near = min((c for c in solved if c != cb), key=lambda c: abs(c - cb), default=None)
+            if by_cb[cb]["success"] or near is None or not by_cb[cb].get("starts_tried"):
+                continue
+            row, sol = solve_point(ocps, cb, b, 1, solved[near], ds_starts=0)
+            row["starts_tried"] += by_cb[cb]["starts_tried"]
+            row["wall_time_s"] += by_cb[cb]["wall_time_s"]
+            if sol is not None:
+                solved[cb], by_cb[cb] = sol, row
+            else:
+                by_cb[cb]["starts_tried"] = row["starts_tried"]
+                by_cb[cb]["wall_time_s"] = row["wall_time_s"]
+        rows += list(by_cb.values())
+    if cond.category == "S" and name == "S" and (bounds is None or "lower" in bounds):
+        rows += [_defined_lower(model.p, cb, name) for cb in sorted({t[1] for t in tasks})]
+    return sorted(rows, key=lambda r: (r["bound"], r["cbar"]))
+
+
+def _defined_lower(p, cbar, name):
+    return dict(condition=name, category="S", cbar=cbar, bound="lower", l_B_m=p.bos_width_m,
+                hof_boundary_m=0.0, boundary_m=0.0, rel_velocity_m_s=0.0, status="defined",
+                success=True, starts_tried=0, starts_converged=0, wall_time_s=0.0)
+
+
+def _worker(args):
+    name, cfg, cbars, bounds, n_starts = args
+    return solve_condition(name, cfg, cbars, bounds, n_starts)
+
+
+def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=None,
+            bounds=None, n_starts=None) -> list[dict]:
+    """All conditions, one process per condition (``workers`` at a time)."""
+    workers = workers or cfg["fsr"].get("workers", 1)
+    order = sorted(conditions, key=lambda c: -len(fsr_tasks(cfg, [c])))
+    jobs = [(c, cfg, cbars, bounds, n_starts) for c in order]
+    if workers <= 1:
+        out = [_worker(j) for j in jobs]
+    else:
+        with mp.get_context("fork").Pool(workers) as pool:
+            out = pool.map(_worker, jobs, chunksize=1)
+    return [r for rows in out for r in rows]
+
+
+def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
+                   conditions=("S", "Pmid", "Ppeak")) -> dict[str, np.ndarray]:
+    """Cubic spline of each condition's upper boundary over cbar in [0, 1] (and Hof's).
+
+    Failed points are left out with a warning; with fewer than 4 points the spline degrades to
+    quadratic/linear interpolation (also warned), with fewer than 2 the column is NaN.
+    """
+    grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 10)
+    out = {"cbar": grid, "Hof": hof_boundary(grid, l_b_m)}
+    for c in conditions:
+        pts = [r for r in rows if r["condition"] == c and r["bound"] == "upper"
+               and 0 <= r["cbar"] <= 1]
+        bad = [r["cbar"] for r in pts if not r.get("success")]
+        if bad:
+            warnings.warn(f"continuous FSR {c}: failed points left out at cbar={bad}")
+        ok = sorted((r["cbar"], r["boundary_m"]) for r in pts if r.get("success"))
+        x = np.array([a for a, _ in ok])
+        y = np.array([b for _, b in ok])
+        if len(x) >= 4:
+            out[c] = CubicSpline(x, y)(grid)
+        elif len(x) >= 2:
+            warnings.warn(f"continuous FSR {c}: only {len(x)} points, lower-order interpolation")
+            out[c] = interp1d(x, y, kind="quadratic" if len(x) == 3 else "linear",
+                              fill_value="extrapolate")(grid)
+        else:
+            warnings.warn(f"continuous FSR {c}: fewer than 2 converged points")
+            out[c] = np.full_like(grid, np.nan)
+        if len(x) and (x.min() > 0 or x.max() < 1):
+            warnings.warn(f"continuous FSR {c}: extrapolated outside cbar [{x.min()}, {x.max()}]")
+    return out
