@@ -12,6 +12,8 @@ rule lateral_mos:
         table=report(f"{RESULTS}/lateral/table_6_3.csv", caption="../report/table_6_3.rst", category="Study 2"),
         figure_p1=report(f"{RESULTS}/lateral/figure_6_4.svg", caption="../report/figure_6_4.rst", category="Study 2"),
         figure_p2=report(f"{RESULTS}/lateral/figure_6_6.svg", caption="../report/figure_6_6.rst", category="Study 2"),
+        other=multiext(f"{RESULTS}/lateral/", "strategy_qc.csv", "posthoc.csv", "outliers.csv",
+                       "table_6_3.tex", "figure_6_4.pdf", "figure_6_6.pdf", "lateral_meta.json"),
     conda:
         "../envs/stabmargin.yaml"
     log:

@@ -13,6 +13,9 @@ rule study1_statistics:
         table_4_2=report(f"{RESULTS}/study1/table_4_2.csv", caption="../report/table_4_2.rst", category="Study 1"),
         table_4_3=report(f"{RESULTS}/study1/table_4_3.csv", caption="../report/table_4_3.rst", category="Study 1"),
         figure_4_2=report(f"{RESULTS}/study1/figure_4_2.svg", caption="../report/figure_4_2.rst", category="Study 1"),
+        figure_4_1=report(f"{RESULTS}/study1/figure_4_1.svg", caption="../report/figure_4_1.rst", category="Study 1"),
+        other=multiext(f"{RESULTS}/study1/", "cell_means.csv", "cell_summary.csv", "table_4_2.tex",
+                       "table_4_3.tex", "figure_4_1.pdf", "figure_4_2.pdf", "statistics_meta.json"),
     conda:
         "../envs/stabmargin.yaml"
     log:
