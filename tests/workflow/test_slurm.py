@@ -1,0 +1,179 @@
+"""The workflow through a real single-node SLURM cluster gives the same tables as a local run.
+
+Runs `workflow/scripts/slurm_cluster.sh start` (apt-get install of slurm-wlm + munge if missing,
+munged/slurmctld/slurmd started by hand) unless a cluster already answers, runs the Plug-in Gait
+example once with the slurm workflow profile and once locally, each in its own copy of the
+workflow, compares every output, and stops only the daemons it started.
+
+When it runs:
+  STABMARGIN_SLURM_TEST=1   always; anything missing is a failure, not a skip
+  STABMARGIN_SLURM_TEST=0   never
+  unset                     when the slurm executor plugin is installed and either a cluster
+                            already answers or we are root with apt-get (fresh CI containers)
+Select or deselect it with `-m slurm` / `-m "not slurm"`.
+"""
+import importlib.util
+import os
+import shutil
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+pytestmark = pytest.mark.slurm
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "workflow" / "scripts" / "slurm_cluster.sh"
+CONFIG = "config/config.plugin_gait.yaml"
+BIN = Path(sys.executable).parent
+ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+# Generous: the run takes well under a minute here; the limit only stops a wedged cluster from
+# hanging the suite.
+RUN_TIMEOUT_S = 900
+
+
+def _cluster_answers() -> bool:
+    if shutil.which("sinfo") is None:
+        return False
+    r = subprocess.run(["sinfo", "-h", "-N", "-o", "%t"], capture_output=True, text=True,
+                       timeout=10)
+    return r.returncode == 0 and r.stdout.split()[:1] in (["idle"], ["mix"], ["alloc"])
+
+
+def _why_not() -> str | None:
+    """Why the test cannot run here (None: it can)."""
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
+        return "snakemake-executor-plugin-slurm not installed (pip install -e '.[slurm]')"
+    if _cluster_answers():
+        return None
+    if os.geteuid() != 0:
+        return "no SLURM cluster answers and not root (needed to install and start one)"
+    if shutil.which("slurmctld") is None and shutil.which("apt-get") is None:
+        return "slurm-wlm not installed and no apt-get to install it"
+    return None
+
+
+@pytest.fixture(scope="module")
+def slurm_cluster():
+    mode = os.environ.get("STABMARGIN_SLURM_TEST", "")
+    if mode == "0":
+        pytest.skip("STABMARGIN_SLURM_TEST=0")
+    reason = _why_not()
+    if reason:
+        if mode == "1":
+            pytest.fail(f"STABMARGIN_SLURM_TEST=1 but {reason}")
+        pytest.skip(reason)
+    if _cluster_answers():
+        yield "existing"  # not ours: leave it running
+        return
+    # A state dir of our own so that a cluster someone started by hand with the script (default
+    # state dir) is never stopped by the test.
+    state = Path(f"/tmp/stabmargin-slurm-test-{os.getpid()}")
+    env = {**ENV, "STABMARGIN_SLURM_STATE": str(state)}
+    start = subprocess.run([str(SCRIPT), "start"], env=env, capture_output=True, text=True,
+                           timeout=600)
+    if start.returncode != 0:
+        pytest.fail(f"slurm_cluster.sh start failed:\n{start.stdout}\n{start.stderr}")
+    try:
+        yield "started"
+    finally:
+        stop = subprocess.run([str(SCRIPT), "stop"], env=env, capture_output=True, text=True,
+                              timeout=300)
+        assert stop.returncode == 0, f"slurm_cluster.sh stop failed:\n{stop.stdout}\n{stop.stderr}"
+
+
+def _copy_workflow(dst: Path) -> Path:
+    for part in ("Snakefile", "workflow", "config", "data/real"):
+        src, out = ROOT / part, dst / part
+        if src.is_dir():
+            shutil.copytree(src, out)
+        else:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(src, out)
+    return dst
+
+
+def _snakemake(cwd: Path, *args: str) -> str:
+    """Run snakemake; on a timeout send SIGINT first so the slurm executor cancels its jobs."""
+    proc = subprocess.Popen([str(BIN / "snakemake"), *args], cwd=cwd, env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        out, _ = proc.communicate(timeout=RUN_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGINT)
+        try:
+            out, _ = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, _ = proc.communicate()
+        raise AssertionError(f"snakemake {' '.join(args)} timed out after {RUN_TIMEOUT_S}s:\n{out}")
+    if proc.returncode != 0:
+        logs = "\n".join(f"--- {p}\n{p.read_text()}"
+                         for p in sorted((cwd / ".snakemake/slurm_logs").rglob("*.log")))
+        raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{out}\n{logs}")
+    return out
+
+
+def _outputs(workdir: Path) -> dict[str, Path]:
+    """Result files by path relative to the results dir; logs are run-specific, not results."""
+    results = workdir / "results"
+    return {str(p.relative_to(results)): p for p in sorted(results.rglob("*"))
+            if p.is_file() and "logs" not in p.relative_to(results).parts}
+
+
+def _normalised(df: pd.DataFrame, workdir: Path) -> pd.DataFrame:
+    """Paths inside the work dir made relative (the only legitimate difference), rows sorted."""
+    prefix = f"{workdir}{os.sep}"
+    df = df.copy()
+    for col in df.columns:
+        if df[col].dtype == object or pd.api.types.is_string_dtype(df[col]):
+            df[col] = df[col].map(lambda v: v.removeprefix(prefix) if isinstance(v, str) else v)
+    if len(df) and len(df.columns):
+        df = df.sort_values(list(df.columns), kind="stable", na_position="last")
+    return df.reset_index(drop=True)
+
+
+def test_slurm_run_matches_local_run(slurm_cluster, tmp_path):
+    on_slurm = _copy_workflow(tmp_path / "slurm")
+    local = _copy_workflow(tmp_path / "local")
+
+    out = _snakemake(on_slurm, "--workflow-profile", "workflow/profiles/slurm",
+                     "--configfile", CONFIG)
+    # The run really went through sbatch: resolved_config, aggregate_study1, and both
+    # participants in ONE job of group "trials" (group-components trials=5 bundles them).
+    submitted = [line for line in out.splitlines() if "has been submitted with SLURM jobid" in line]
+    assert len(submitted) == 3, out
+    group_lines = [line for line in submitted if "group_trials_process_participant" in line]
+    assert len(group_lines) == 1, out
+
+    _snakemake(local, "--cores", "2", "--configfile", CONFIG)
+
+    slurm_files, local_files = _outputs(on_slurm), _outputs(local)
+    assert slurm_files.keys() == local_files.keys()
+    assert any(name.endswith("trial_outcomes.parquet") for name in local_files)
+    for name, local_path in local_files.items():
+        slurm_path = slurm_files[name]
+        if name.endswith(".parquet"):
+            a = _normalised(pd.read_parquet(slurm_path), on_slurm)
+            b = _normalised(pd.read_parquet(local_path), local)
+        elif name.endswith((".csv", ".tsv")):
+            sep = "\t" if name.endswith(".tsv") else ","
+            a = _normalised(pd.read_csv(slurm_path, sep=sep), on_slurm)
+            b = _normalised(pd.read_csv(local_path, sep=sep), local)
+        elif name.endswith((".yaml", ".yml")):
+            assert yaml.safe_load(slurm_path.read_text()) == yaml.safe_load(local_path.read_text()), name
+            continue
+        else:
+            assert slurm_path.read_bytes() == local_path.read_bytes(), name
+            continue
+        # Same code, same inputs, same machine: equal to the last bit, dtypes included.
+        pd.testing.assert_frame_equal(a, b, check_exact=True, obj=name)
+
+    # And a second SLURM invocation submits nothing.
+    again = _snakemake(on_slurm, "--workflow-profile", "workflow/profiles/slurm",
+                       "--configfile", CONFIG, "-n")
+    assert "Nothing to be done" in again, again

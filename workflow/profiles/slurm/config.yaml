@@ -1,0 +1,60 @@
+# SLURM profile (needs `pip install -e '.[slurm]'`, i.e. snakemake-executor-plugin-slurm 2.8.0):
+#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/config.yaml
+# Run it on the login/head node; every job is one sbatch submission (or one per group, below).
+# Site settings (partition, account, QoS) belong in a global --profile or on the command line:
+#   --default-resources slurm_partition=NAME slurm_account=NAME   (or drop slurm-no-account)
+executor: slurm
+# Jobs queued or running at once (SLURM jobs, i.e. groups count once).
+jobs: 50
+# Shared file systems (NFS, Lustre) show a job's outputs on the head node with a delay.
+latency-wait: 60
+rerun-triggers: [mtime, params, input, code, software-env]
+rerun-incomplete: true
+keep-going: false
+printshellcmds: true
+show-failed-logs: true
+# Bounded submission and status-query rates keep the controller responsive on a shared cluster.
+max-jobs-per-second: 10
+max-status-checks-per-second: 1
+
+# Clusters without slurmdbd (AccountingStorageType=accounting_storage/none) cannot answer
+# sacct, so poll squeue. squeue only lists a finished job for MinJobAge seconds (default 300),
+# and the plugin requires MinJobAge >= 3 x the first status-check delay, hence 10 s here
+# (the plugin's default of 40 s also delays every short job by up to 40 s).
+slurm-status-command: squeue
+slurm-init-seconds-before-status-checks: 10
+# Without accounting there are no accounts to guess or validate (sacctmgr/sshare fail).
+slurm-no-account: true
+
+default-resources:
+  # minutes (sbatch -t)
+  runtime: 30
+  # MiB per job (sbatch --mem)
+  mem_mb: 1000
+  # A rule's threads become its CPUs, so a 2-thread rule gets 2 CPUs (sbatch --cpus-per-task).
+  cpus_per_task: threads
+
+set-resources:
+  # One participant's trials: C3D read, gap filling, filtering, four CoM models, xCoM/MoS.
+  # The rule declares mem_mb=2000, runtime=20; the profile restates them so the cluster
+  # request is visible in one place.
+  process_participant:
+    mem_mb: 2000
+    runtime: 20
+  # Concatenates the per-participant tables: small, quick.
+  aggregate_study1:
+    mem_mb: 2000
+    runtime: 15
+  resolved_config:
+    mem_mb: 500
+    runtime: 5
+  simulate_cohort:
+    mem_mb: 4000
+    runtime: 30
+
+# process_participant is in group "trials"; each participant is its own connected component.
+# Bundling 5 of them per SLURM job cuts submissions (and queue waits) five-fold for a cohort
+# while a job stays well inside its runtime. Resources of a group job are computed for the
+# components running side by side (mem_mb summed, runtime of the longest chain).
+group-components:
+  - trials=5
