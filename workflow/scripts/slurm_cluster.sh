@@ -99,13 +99,17 @@ SchedulerType=sched/backfill
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none
+# No mail on a test cluster (the default MailProg is not installed).
+MailProg=/bin/true
 # A node that comes back after a restart is usable at once.
 ReturnToService=2
 SlurmctldTimeout=30
 SlurmdTimeout=30
 InactiveLimit=0
 KillWait=10
-MinJobAge=60
+# squeue (our status command) forgets finished jobs after MinJobAge; the slurm executor wants
+# >= 3x its first status-check delay, so keep Slurm's default of 300 s.
+MinJobAge=300
 $node_line State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -113,7 +117,8 @@ EOF
 
 start_daemon() {  # name, command...: run in the foreground in its own session, record the PID
     local name=$1; shift
-    setsid "$@" </dev/null >>"$STATE/log/$name.out" 2>&1 &
+    # 9>&-: the daemon must not inherit the start/stop lock, or it would hold it for its life.
+    setsid "$@" </dev/null >>"$STATE/log/$name.out" 2>&1 9>&- &
     echo $! >"$STATE/$name.started"
     log "started $name (pid $!)"
 }
@@ -247,9 +252,17 @@ cmd_status() {
     echo "node state: $(node_state || true)"
 }
 
+# One start/stop at a time per state dir (two test sessions starting at once would otherwise
+# both write the config and start daemons).
+lock_state() {
+    mkdir -p "$(dirname "$STATE")"
+    exec 9>"$STATE.lock"
+    flock 9
+}
+
 case "${1:-}" in
-    start) cmd_start ;;
-    stop) cmd_stop ;;
+    start) lock_state; cmd_start ;;
+    stop) lock_state; cmd_stop; rm -f "$STATE.lock" ;;
     status) cmd_status ;;
     *) echo "usage: $0 start|stop|status" >&2; exit 2 ;;
 esac
