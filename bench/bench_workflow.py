@@ -17,9 +17,9 @@ Measured (wall clock, median of --repeats):
   py start   `python -m stabmargin --help`, the interpreter + import cost each shell job pays
 
 --cohort-scale 1,10 also runs the main config (simulated cohort) with cohort-base x each scale
-participants and prints wall(scale k) / wall(scale 1). It needs the `cohort generate`
-subcommand (`python -m stabmargin cohort generate ...`); without it the part is reported as
-unavailable and skipped.
+participants and prints wall(scale k) / wall(scale 1). It needs the simulated cohort generator
+(`python -m stabmargin cohort ...`, called by the workflow's simulate_cohort rule); without it
+the part is reported as unavailable and skipped.
 
 Writes everything printed to bench/results/workflow.txt as well.
 """
@@ -41,7 +41,10 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
-ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+# The jobs' `python -m stabmargin` must be this checkout's code, not whatever checkout the
+# venv's editable install points at (SLURM jobs inherit the environment: sbatch --export=ALL).
+ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+       "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT / "src"), os.environ.get("PYTHONPATH")]))}
 RESULTS = ROOT / "bench" / "results" / "workflow.txt"
 NOOP_TARGET_S = 5.0
 
@@ -146,8 +149,10 @@ def python_startup(repeats: int = 3) -> float:
 
 
 def cohort_cli_available() -> tuple[bool, str]:
-    """Does the jobs' `python -m stabmargin` know `cohort generate`?"""
-    r = subprocess.run([sys.executable, "-m", "stabmargin", "cohort", "generate", "--help"], env=ENV,
+    """Does the jobs' `python -m stabmargin` have the `cohort` subcommand the workflow's
+    simulate_cohort rule calls? (Its exact arguments are the rule's business; the bench only
+    changes cohort.n_participants in the config.)"""
+    r = subprocess.run([sys.executable, "-m", "stabmargin", "cohort", "--help"], env=ENV,
                        capture_output=True, text=True)
     if r.returncode == 0:
         return True, ""
@@ -222,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
         lines += ["", f"[cohort scaling] {args.cohort_config}, base {args.cohort_base} participants"]
         ok, why = cohort_cli_available()
         if not ok:
-            lines.append(f"  UNAVAILABLE: `python -m stabmargin cohort generate` does not work yet ({why}); "
+            lines.append(f"  UNAVAILABLE: no `python -m stabmargin cohort` in this checkout ({why}); "
                          "cohort scaling skipped")
         else:
             cfg = yaml.safe_load((ROOT / args.cohort_config).read_text())

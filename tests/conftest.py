@@ -14,3 +14,13 @@ def root() -> Path:
 @pytest.fixture(scope="session")
 def data_dir() -> Path:
     return DATA
+
+
+def pytest_configure(config):
+    # Registered here so `-m slurm` / `-m "not slurm"` select without an "unknown marker" warning.
+    config.addinivalue_line(
+        "markers",
+        "slurm: runs the workflow through a real single-node SLURM cluster on this machine "
+        "(root; installs slurm-wlm + munge with apt-get if missing; STABMARGIN_SLURM_TEST=0/1 "
+        "to force skip/run)",
+    )

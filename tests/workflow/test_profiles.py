@@ -1,19 +1,38 @@
 """The workflow profiles parse (a misspelt key is an `unrecognized arguments` error) and plan the
-Plug-in Gait example. The SLURM run itself is in test_slurm.py."""
+Plug-in Gait example. The SLURM run itself is in test_slurm.py.
+
+Self-contained (no imports from sibling test modules), so it does not depend on how the test
+directory is laid out as a package."""
 import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
-# The same copy-of-the-workflow fixture and snakemake runner as the workflow tests.
-from test_workflow import snakemake, workdir  # noqa: F401
+ROOT = Path(__file__).resolve().parents[2]
+BIN = Path(sys.executable).parent
+ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+       "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT / "src"), os.environ.get("PYTHONPATH")]))}
 
 
 @pytest.mark.parametrize("profile", ["default", "slurm"])
-def test_profile_plans_the_example(workdir, profile):
+def test_profile_plans_the_example(tmp_path, profile):
     if profile == "slurm" and importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
         pytest.skip("snakemake-executor-plugin-slurm not installed (pip install -e '.[slurm]')")
-    result = snakemake(workdir, "-n", "--workflow-profile", f"workflow/profiles/{profile}",
-                       "--configfile", "config/config.plugin_gait.yaml")
-    text = result.stdout + result.stderr
+    for part in ("Snakefile", "workflow", "config", "data/real"):
+        src, dst = ROOT / part, tmp_path / part
+        if src.is_dir():
+            shutil.copytree(src, dst)
+        else:
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(src, dst)
+    r = subprocess.run([str(BIN / "snakemake"), "-n", "--workflow-profile", f"workflow/profiles/{profile}",
+                        "--configfile", "config/config.plugin_gait.yaml"],
+                       cwd=tmp_path, env=ENV, capture_output=True, text=True)
+    text = r.stdout + r.stderr
+    assert r.returncode == 0, text
     assert f"workflow specific profile workflow/profiles/{profile}" in text
     assert "process_participant" in text

@@ -14,6 +14,7 @@ Select or deselect it with `-m slurm` / `-m "not slurm"`.
 """
 import importlib.util
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -30,10 +31,18 @@ ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "workflow" / "scripts" / "slurm_cluster.sh"
 CONFIG = "config/config.plugin_gait.yaml"
 BIN = Path(sys.executable).parent
-ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
-# Generous: the run takes well under a minute here; the limit only stops a wedged cluster from
-# hanging the suite.
-RUN_TIMEOUT_S = 900
+# The jobs' `python -m stabmargin` must be this checkout's code, not whatever checkout the
+# venv's editable install points at (SLURM jobs inherit the environment: sbatch --export=ALL).
+ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+       "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT / "src"), os.environ.get("PYTHONPATH")]))}
+# Generous: the run takes 40-110 s here; the limit only stops a wedged cluster (e.g. a job
+# pending forever because it asks for more than the node has) from hanging the suite.
+RUN_TIMEOUT_S = 600
+# Output kinds that legitimately differ between two identical runs; compared by presence only:
+# Rerun recordings carry a random recording id and compressed chunks.
+PRESENCE_ONLY = (".rrd",)
+# An HTML report states when it was generated.
+GENERATED_AT = re.compile(r"Generated \d{4}-\d\d-\d\d \d\d:\d\d(:\d\d)? UTC")
 
 
 def _cluster_answers() -> bool:
@@ -119,10 +128,20 @@ def _snakemake(cwd: Path, *args: str) -> str:
 
 
 def _outputs(workdir: Path) -> dict[str, Path]:
-    """Result files by path relative to the results dir; logs are run-specific, not results."""
-    results = workdir / "results"
-    return {str(p.relative_to(results)): p for p in sorted(results.rglob("*"))
-            if p.is_file() and "logs" not in p.relative_to(results).parts}
+    """Files under results/ and reports/ by relative path; logs are run-specific, not results."""
+    return {str(p.relative_to(workdir)): p
+            for top in ("results", "reports") for p in sorted((workdir / top).rglob("*"))
+            if p.is_file() and "logs" not in p.relative_to(workdir).parts}
+
+
+def _node_cpus() -> int:
+    r = subprocess.run(["sinfo", "-h", "-o", "%c"], capture_output=True, text=True, timeout=10)
+    return int(r.stdout.split()[0].rstrip("+"))
+
+
+def _text(path: Path, workdir: Path) -> str:
+    text = path.read_text().replace(f"{workdir}{os.sep}", "")
+    return GENERATED_AT.sub("Generated <time>", text) if path.suffix == ".html" else text
 
 
 def _normalised(df: pd.DataFrame, workdir: Path) -> pd.DataFrame:
@@ -141,14 +160,20 @@ def test_slurm_run_matches_local_run(slurm_cluster, tmp_path):
     on_slurm = _copy_workflow(tmp_path / "slurm")
     local = _copy_workflow(tmp_path / "local")
 
+    # The profile as shipped, except that a group job may not ask for more CPUs than this
+    # node has (the profile's `cores` caps a submitted job's CPUs; a bigger request would pend
+    # forever on a small test node).
+    profile = yaml.safe_load((ROOT / "workflow/profiles/slurm/config.yaml").read_text())
+    cores = min(int(profile["cores"]), _node_cpus())
     out = _snakemake(on_slurm, "--workflow-profile", "workflow/profiles/slurm",
-                     "--configfile", CONFIG)
-    # The run really went through sbatch: resolved_config, aggregate_study1, and both
-    # participants in ONE job of group "trials" (group-components trials=5 bundles them).
+                     "--configfile", CONFIG, "--cores", str(cores))
+    # The run really went through sbatch, and the per-participant jobs of group "trials" (two
+    # participants: at most 5 components) went into ONE submission (group-components trials=5).
     submitted = [line for line in out.splitlines() if "has been submitted with SLURM jobid" in line]
-    assert len(submitted) == 3, out
-    group_lines = [line for line in submitted if "group_trials_process_participant" in line]
+    group_lines = [line for line in submitted if "/group_trials_" in line]
+    assert submitted, out
     assert len(group_lines) == 1, out
+    assert not any("/rule_process_participant/" in line for line in submitted), out
 
     _snakemake(local, "--cores", "2", "--configfile", CONFIG)
 
@@ -166,6 +191,12 @@ def test_slurm_run_matches_local_run(slurm_cluster, tmp_path):
             b = _normalised(pd.read_csv(local_path, sep=sep), local)
         elif name.endswith((".yaml", ".yml")):
             assert yaml.safe_load(slurm_path.read_text()) == yaml.safe_load(local_path.read_text()), name
+            continue
+        elif name.endswith(PRESENCE_ONLY):
+            assert slurm_path.stat().st_size > 0 and local_path.stat().st_size > 0, name
+            continue
+        elif name.endswith((".html", ".json", ".txt", ".md", ".tex")):
+            assert _text(slurm_path, on_slurm) == _text(local_path, local), name
             continue
         else:
             assert slurm_path.read_bytes() == local_path.read_bytes(), name

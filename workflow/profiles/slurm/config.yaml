@@ -6,6 +6,11 @@
 executor: slurm
 # Jobs queued or running at once (SLURM jobs, i.e. groups count once).
 jobs: 50
+# With a cluster executor this is not a limit on the whole run but the most CPUs one submitted
+# job may ask for. It matters for group jobs (below): their jobs are packed into layers of at
+# most this many threads, so a group asks for 2 CPUs and runs its jobs two at a time. Raise it
+# to the node size to run more of a group side by side.
+cores: 2
 # Shared file systems (NFS, Lustre) show a job's outputs on the head node with a delay.
 latency-wait: 60
 rerun-triggers: [mtime, params, input, code, software-env]
@@ -52,9 +57,11 @@ set-resources:
     mem_mb: 4000
     runtime: 30
 
-# process_participant is in group "trials"; each participant is its own connected component.
-# Bundling 5 of them per SLURM job cuts submissions (and queue waits) five-fold for a cohort
-# while a job stays well inside its runtime. Resources of a group job are computed for the
-# components running side by side (mem_mb summed, runtime of the longest chain).
+# The per-participant jobs are in group "trials"; each job without a dependency on another
+# one of the group is its own connected component. Bundling 5 components per SLURM job cuts
+# submissions (and queue waits) five-fold for a cohort. A group job's request is computed by
+# Snakemake: its jobs are packed into layers of at most `cores` threads; CPUs and mem_mb are
+# summed within a layer and the widest layer counts, runtime is summed over the layers
+# (5 one-thread jobs of 2000 MB / 20 min with cores 2: 2 CPUs, 4000 MB, 60 min).
 group-components:
   - trials=5
