@@ -39,20 +39,20 @@ default-resources:
   # A rule's threads become its CPUs, so a 2-thread rule gets 2 CPUs (sbatch --cpus-per-task).
   cpus_per_task: threads
 
+# Only for rules that declare no resources themselves (process_participant, record_participant
+# declare mem_mb=2000, runtime=20 in their rules; restating them here would silently override a
+# later change in the rule). Measured peaks on the Plug-in Gait example: process 216-226 MiB,
+# record 251 MiB, aggregate 194 MiB (2 participants), each 4-6 s.
 set-resources:
-  # One participant's trials: C3D read, gap filling, filtering, four CoM models, xCoM/MoS.
-  # The rule declares mem_mb=2000, runtime=20; the profile restates them so the cluster
-  # request is visible in one place.
-  process_participant:
-    mem_mb: 2000
-    runtime: 20
-  # Concatenates the per-participant tables: small, quick.
+  # Concatenates the per-participant tables; grows with the cohort but stays small.
   aggregate_study1:
     mem_mb: 2000
     runtime: 15
+  # Writes one YAML file.
   resolved_config:
     mem_mb: 500
     runtime: 5
+  # Not measured yet (the generator is new): a guess with headroom.
   simulate_cohort:
     mem_mb: 4000
     runtime: 30
