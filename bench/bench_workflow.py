@@ -63,7 +63,9 @@ def copy_workflow(dst: Path) -> Path:
 def snakemake(cwd: Path, config: str, cores: int) -> tuple[float, float, float, str]:
     """Wall seconds, epoch start and end (the metadata's time base), output."""
     e0, t0 = time.time(), time.perf_counter()
-    r = subprocess.run([str(BIN / "snakemake"), "--cores", str(cores), "--configfile", config],
+    # --show-failed-logs: the copy is deleted afterwards, so a failing job's log must be printed.
+    r = subprocess.run([str(BIN / "snakemake"), "--cores", str(cores), "--configfile", config,
+                        "--show-failed-logs"],
                        cwd=cwd, env=ENV, capture_output=True, text=True)
     wall, e1 = time.perf_counter() - t0, time.time()
     if r.returncode != 0:
@@ -184,6 +186,7 @@ def machine() -> list[str]:
 
 def report_run(name: str, m: dict, lines: list[str]) -> None:
     overhead = m["cold"] - m["jobs_union"]
+    start = len(lines)
     lines += [
         f"[{name}] run with the median cold wall of {m['repeats']}, {m['n_jobs']} jobs",
         f"  cold run wall          {m['cold']:8.2f} s   (range {m['cold_min']:.2f}-{m['cold_max']:.2f})",
@@ -198,6 +201,8 @@ def report_run(name: str, m: dict, lines: list[str]) -> None:
         "  per rule (jobs, summed seconds):",
     ]
     lines += [f"    {rule:24s} {n:4d} {t:8.2f}" for rule, (n, t) in m["per_rule"].items()]
+    # Printed as soon as measured, so a later failure (e.g. at a larger cohort) keeps it.
+    print("\n".join(lines[start:]), flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -246,7 +251,7 @@ def main(argv: list[str] | None = None) -> int:
                         lines.append(f"  wall(x{k}) / wall(x1) = {walls[k] / walls[1]:.2f}  (linear: {k})")
 
     text = "\n".join(lines)
-    print(text)
+    print("\n--- summary ---\n" + text)
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(text + "\n")
     print(f"\nwritten to {RESULTS.relative_to(ROOT)}")
