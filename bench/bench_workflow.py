@@ -14,7 +14,7 @@ Measured (wall clock, median of --repeats):
   overhead   cold - jobs: parsing, DAG, scheduling, job start-up and bookkeeping outside any
              job, as a share of the cold wall time; plus the sum of job times (CPU-side work,
              > wall when jobs overlap)
-  py start   `python -m stabmargin --help`, the interpreter + import cost each shell job pays
+  start-up   `python -m stabmargin --help` and the numeric imports: what each shell job pays
 
 --cohort-scale 1,10 also runs the main config (simulated cohort) with cohort-base x each scale
 participants and prints wall(scale k) / wall(scale 1). It needs the simulated cohort generator
@@ -140,12 +140,11 @@ def median_runs(config: str, cores: int, repeats: int, config_text: str | None =
     return med
 
 
-def python_startup(repeats: int = 3) -> float:
+def python_startup(argv: list[str], repeats: int = 3) -> float:
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "stabmargin", "--help"], env=ENV, capture_output=True,
-                       check=True)
+        subprocess.run([sys.executable, *argv], env=ENV, capture_output=True, check=True)
         times.append(time.perf_counter() - t0)
     return statistics.median(times)
 
@@ -220,8 +219,12 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     lines = ["stabmargin workflow benchmark", *machine(), f"cores       {args.cores}", ""]
-    startup = python_startup()
-    lines.append(f"python -m stabmargin start-up (paid by every shell job): {startup:.2f} s")
+    # What every shell job pays before doing work: the CLI (imports lazily) and the numeric
+    # stack a `process` job then imports.
+    cli = python_startup(["-m", "stabmargin", "--help"])
+    stack = python_startup(["-c", "import numpy, scipy.signal, pandas, pyarrow.parquet, ezc3d"])
+    lines.append(f"python -m stabmargin --help: {cli:.2f} s; import numpy/scipy/pandas/pyarrow/ezc3d: "
+                 f"{stack:.2f} s (per-job start-up)")
     lines.append("")
 
     m = median_runs(args.configfile, args.cores, args.repeats)
