@@ -30,7 +30,10 @@ def gap_table(points: np.ndarray, labels: list[str], first_frame: int = 1) -> pd
             rows.append({"marker": label, "start_frame": first_frame + start,
                          "end_frame": first_frame + stop - 1, "n_frames": stop - start,
                          "at_edge": start == 0 or stop == n})
-    return pd.DataFrame(rows, columns=["marker", "start_frame", "end_frame", "n_frames", "at_edge"])
+    table = pd.DataFrame(rows, columns=["marker", "start_frame", "end_frame", "n_frames", "at_edge"])
+    # fixed dtypes, so that a trial without gaps concatenates cleanly with the others
+    return table.astype({"marker": str, "start_frame": "int64", "end_frame": "int64",
+                         "n_frames": "int64", "at_edge": bool})
 
 
 def fill_gaps(points: np.ndarray, max_gap_frames: int) -> tuple[np.ndarray, np.ndarray]:

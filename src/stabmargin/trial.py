@@ -74,7 +74,7 @@ def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, p
     gaps = gap_table(data.points_m, data.labels, data.first_frame)
     max_gap = int(round(settings.max_gap_s * data.rate_hz))
     filled, filled_mask = fill_gaps(data.points_m, max_gap)
-    gaps["filled"] = (~gaps["at_edge"]) & (gaps["n_frames"] <= max_gap) if len(gaps) else []
+    gaps["filled"] = (~gaps["at_edge"]) & (gaps["n_frames"] <= max_gap)
     smooth, dropped = lowpass(filled, settings.cutoff_hz, data.rate_hz, settings.filter_order,
                               settings.correct_double_pass)
     out = MarkerData(smooth, data.labels, data.rate_hz, data.first_frame, data.source, data.meta)

@@ -9,6 +9,9 @@ if config["dataset"]["simulated"]:
             "../envs/stabmargin.yaml"
         log:
             f"{LOGS}/simulate_cohort.log",
+        resources:
+            mem_mb=2000,
+            runtime=15,
         params:
             out_dir=lambda wc, output: Path(output.trials).parent,
             seed=config["cohort"]["seed"],

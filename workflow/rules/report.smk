@@ -1,6 +1,10 @@
 # The run's HTML report: methods from the configuration used, every table and figure, recordings.
 
 
+localrules:
+    report,
+
+
 rule report:
     input:
         cfg=rules.resolved_config.output[0],

@@ -1,6 +1,12 @@
 # Study 1's per-trial chain, batched per participant so Snakemake's per-job overhead stays small.
 
 
+# Tiny jobs run on the submitting node: a cluster job costs more than they do.
+localrules:
+    resolved_config,
+    aggregate_study1,
+
+
 rule resolved_config:
     output:
         f"{RESULTS}/config.resolved.yaml",
@@ -10,6 +16,9 @@ rule resolved_config:
         f"{LOGS}/resolved_config.log",
     params:
         cfg=config,
+    resources:
+        mem_mb=500,
+        runtime=5,
     script:
         "../scripts/write_config.py"
 
@@ -54,5 +63,8 @@ rule aggregate_study1:
     params:
         dirs=lambda wc, input: [str(Path(p).parent) for p in input],
         out_dir=lambda wc, output: Path(output[0]).parent,
+    resources:
+        mem_mb=2000,
+        runtime=15,
     shell:
         "python -m stabmargin aggregate --out-dir {params.out_dir} {params.dirs} > {log} 2>&1"

@@ -39,23 +39,9 @@ default-resources:
   # A rule's threads become its CPUs, so a 2-thread rule gets 2 CPUs (sbatch --cpus-per-task).
   cpus_per_task: threads
 
-# Only for rules that declare no resources themselves (process_participant, record_participant
-# declare mem_mb=2000, runtime=20 in their rules; restating them here would silently override a
-# later change in the rule). Measured peaks on the Plug-in Gait example: process 216-226 MiB,
-# record 251 MiB, aggregate 194 MiB (2 participants), each 4-6 s.
-set-resources:
-  # Concatenates the per-participant tables; grows with the cohort but stays small.
-  aggregate_study1:
-    mem_mb: 2000
-    runtime: 15
-  # Writes one YAML file.
-  resolved_config:
-    mem_mb: 500
-    runtime: 5
-  # Not measured yet (the generator is new): a guess with headroom.
-  simulate_cohort:
-    mem_mb: 4000
-    runtime: 30
+# Every rule declares its own resources (measured peaks: process 216-226 MiB, record 251 MiB,
+# aggregate 194 MiB for 2 participants, cohort generation below 1 GB); restating them here would
+# silently override a later change in a rule, so there is no set-resources block.
 
 # The per-participant jobs are in group "trials"; each job without a dependency on another
 # one of the group is its own connected component. Bundling 5 components per SLURM job cuts
