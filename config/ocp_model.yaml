@@ -56,6 +56,11 @@ joints:
     stiffness_frac_mgcz: 0.025    # K_H = 18.6 N m/rad
     damping_Nms_per_rad: 3.33
     peak_torque_Nm_per_kg: {positive: 1.29, negative: 0.75}   # abduction, adduction
+    # NB: 1.29 N m/kg (96.75 N m) cannot hold a level pelvis in right single stance with this
+    # anthropometry (needs 126.6 N m = 1.69 N m/kg: HAT 85.8 + left leg 37.1 + foot 3.7); the
+    # static stance must lean the trunk to the hip ROM limits. Points whose initial momentum
+    # cannot carry the body into that stance (S, Pmid at cbar < 0.5) come out infeasible. With
+    # 1.8 N m/kg they solve (sensitivity reported by the FSR engineer).
     range_rad: {positive: 0.71, negative: 0.45}               # abduction, adduction
 
 activation:
@@ -104,7 +109,7 @@ ocp:
     tol: 1.0e-8
     constr_viol_tol: 1.0e-9
     acceptable_iter: 0       # no "acceptable" early exit: only Solve_Succeeded counts
-    max_iter: 400            # converged points need < 250; failures stop early
+    max_iter: 600            # converged points needed <= 550; failures stop early
     mu_strategy: adaptive
     print_level: 0
 

@@ -22,7 +22,8 @@ from .model import Model, params_from_dict
 from .verify import explicit_defects
 
 CONDITIONS = ("S", "S_left", "S_right", "Pmid", "Ppeak")
-START_ORDER = ("neighbour", "interp", "sim", "interp_short", "sim_short")
+# forward simulation after the interpolations: its PD-driven fall is rarely a good start
+START_ORDER = ("neighbour", "interp", "interp_short", "sim", "sim_short")
 DEFECT_TOL = 1e-6
 
 
