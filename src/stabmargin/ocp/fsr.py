@@ -203,7 +203,8 @@ def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
     """Cubic spline of each condition's upper boundary over cbar in [0, 1] (and Hof's).
 
     Failed points are left out with a warning; with fewer than 4 points the spline degrades to
-    quadratic/linear interpolation (also warned), with fewer than 2 the column is NaN.
+    quadratic/linear interpolation (also warned), with fewer than 2 the column is NaN, and
+    outside the range of converged cbar the column is NaN (no extrapolation).
     """
     grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 10)
     out = {"cbar": grid, "Hof": hof_boundary(grid, l_b_m)}
@@ -225,6 +226,7 @@ def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
         else:
             warnings.warn(f"continuous FSR {c}: fewer than 2 converged points")
             out[c] = np.full_like(grid, np.nan)
-        if len(x) and (x.min() > 0 or x.max() < 1):
-            warnings.warn(f"continuous FSR {c}: extrapolated outside cbar [{x.min()}, {x.max()}]")
+        if len(x) and (x.min() > 0 or x.max() < 1):  # never extrapolate over failed ends
+            warnings.warn(f"continuous FSR {c}: NaN outside converged cbar [{x.min()}, {x.max()}]")
+            out[c] = np.where((grid >= x.min() - 1e-12) & (grid <= x.max() + 1e-12), out[c], np.nan)
     return out

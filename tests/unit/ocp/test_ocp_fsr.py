@@ -45,6 +45,10 @@ def test_continuous_fsr_leaves_out_failed_points():
     assert len(out["cbar"]) == 101 and out["cbar"][-1] == pytest.approx(1.0)
     assert np.allclose(out["S"], -0.5 * out["cbar"] - 0.02, atol=1e-12)   # linear data, exact
     assert np.allclose(out["Hof"], -out["cbar"] * 0.443)
+    rows[0].update(success=False)   # a failed end point: no extrapolation below cbar = 0.25
+    with pytest.warns(UserWarning, match="NaN outside converged"):
+        out = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
+    assert np.isnan(out["S"][:25]).all() and np.isfinite(out["S"][25:]).all()
 
 
 def test_resample_trial_to_mesh():
