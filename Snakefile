@@ -11,6 +11,8 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/cohort.smk"
 include: "workflow/rules/trials.smk"
 include: "workflow/rules/study1.smk"
+include: "workflow/rules/fsr.smk"
+include: "workflow/rules/lateral.smk"
 include: "workflow/rules/recordings.smk"
 include: "workflow/rules/report.smk"
 

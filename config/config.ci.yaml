@@ -10,3 +10,10 @@ cohort:
   n_participants: 3
 results_dir: results/ci
 reports_dir: results/ci/reports
+fsr:
+  # coarse FSR: two c̄ per condition, one start per point
+  overrides:
+    fsr.cbar_S: [0.75, 1.0]
+    fsr.cbar_single: [1.0]
+    fsr.cbar_perturbation: [0.75, 1.0]
+    fsr.starts_per_point: 1

@@ -34,7 +34,8 @@ def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
     """Boundary (m, for a BoS width ℓ_B) as a function ``f(c_bar, l_b_m)`` from a continuous FSR.
 
     ``fsr`` has columns condition, c_bar, boundary_m, l_b_m (one ℓ_B per condition). Hof's
-    boundary needs no table. Outside the tabulated c̄ range the end segments are extended linearly.
+    boundary needs no table. Outside the c̄ range where the FSR converged the boundary is NaN:
+    it is never extrapolated from points that failed.
     """
     if condition == "Hof":
         return hof_boundary
@@ -47,10 +48,8 @@ def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
 
     def f(c_bar, l_b_m):
         c = np.asarray(c_bar, float)
-        inside = np.interp(c, x, y)
-        low = y[0] + (c - x[0]) * (y[1] - y[0]) / (x[1] - x[0])
-        high = y[-1] + (c - x[-1]) * (y[-1] - y[-2]) / (x[-1] - x[-2])
-        return np.where(c < x[0], low, np.where(c > x[-1], high, inside)) * l_b_m
+        inside = (c >= x[0] - 1e-9) & (c <= x[-1] + 1e-9)
+        return np.where(inside, np.interp(c, x, y), np.nan) * l_b_m
 
     return f
 
@@ -150,6 +149,7 @@ def summary_table(mos: pd.DataFrame) -> pd.DataFrame:
     """Table 6.3 style: mean ± SD of ξ (cm) per event, strategy and FSR model, with n trials."""
     g = mos.groupby(["event", "strategy", "fsr_model"])["mos_cm"]
     out = g.agg(n="count", mean_cm="mean", sd_cm="std").reset_index()
-    out["mean_sd_cm"] = [f"{m:.1f} ± {s:.1f}" if np.isfinite(s) else f"{m:.1f}"
+    out["mean_sd_cm"] = [f"{m:.1f} ± {s:.1f}" if np.isfinite(s) else
+                         (f"{m:.1f}" if np.isfinite(m) else "– (outside the converged FSR)")
                          for m, s in zip(out["mean_cm"], out["sd_cm"])]
     return out

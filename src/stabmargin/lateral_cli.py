@@ -34,6 +34,14 @@ def lateral_tables(results: Path, fsr: pd.DataFrame, cfg: dict) -> tuple[pd.Data
     return pd.DataFrame(rows), pd.DataFrame(decisions)
 
 
+def complete_trials(data: pd.DataFrame) -> pd.DataFrame:
+    """Trials with a ξ for every FSR model of their event (a boundary is NaN where the FSR did
+    not converge at that trial's c̄); the others are left out of the ANOVA and counted in mos.csv."""
+    n_models = data["fsr_model"].nunique()
+    ok = data.dropna(subset=["mos_cm"]).groupby(["participant", "trial"])["fsr_model"].transform("nunique")
+    return data.loc[ok[ok == n_models].index]
+
+
 def event_anovas(mos: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Mixed ANOVA per perturbation event (within FSR model, between strategy); quiet: within only."""
     from . import stats
@@ -41,15 +49,17 @@ def event_anovas(mos: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFra
     st, lat = cfg["statistics"], cfg["lateral"]
     anovas, posthocs, excluded = [], [], []
     for event, data in mos.groupby("event"):
-        if event == "quiet":
+        data = complete_trials(data)
+        if event == "quiet" and data["participant"].nunique() >= 3:
             cell = data.groupby(["participant", "fsr_model"], as_index=False)["mos_cm"].mean()
             res = stats.rm_anova_oneway(cell, "mos_cm", "fsr_model", "participant",
                                         correction=st["sphericity_correction"], alpha=st["alpha"])
             anovas.append(pd.DataFrame([{"event": event, "effect": "fsr_model", **res}]))
             continue
-        if data["strategy"].nunique() < 2:
+        if event == "quiet" or data.empty or data["strategy"].nunique() < 2:
             anovas.append(pd.DataFrame([{"event": event, "effect": "not computed",
-                                         "note": f"one strategy only: {data['strategy'].unique()}"}]))
+                                         "note": "too few complete cases (quiet: 3 participants; "
+                                                 "perturbations: two strategies)"}]))
             continue
         a, p, x = stats.run_mixed_design(data, "mos_cm", "fsr_model", "strategy",
                                          outlier_rule=lat["outlier_rule"],
@@ -88,6 +98,40 @@ def phase_figure(mos: pd.DataFrame, fsr: pd.DataFrame, event: str, base: Path) -
     plt.close(fig)
 
 
+def fsr_figure(points: pd.DataFrame, fsr: pd.DataFrame, base: Path) -> None:
+    """Every FSR condition's boundary (ċ/ω0, cm) against c̄ beside Hof's; converged points as dots,
+    failed points as crosses on Hof's line (where they were sought)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4.3))
+    c = np.linspace(0, 1.5, 151)
+    l_b = float(points["l_B_m"].iloc[0])
+    ax.plot(c, 100 * lateral.hof_boundary(c, l_b), "k--", label="Hof (upper)")
+    colours = {"S": "#1f77b4", "S_left": "#17becf", "S_right": "#bcbd22", "Pmid": "#ff7f0e", "Ppeak": "#9467bd"}
+    for cond, g in points.groupby("condition"):
+        for bound, gb in g.groupby("bound"):
+            ok = gb[gb["success"].astype(str).str.lower() == "true"].sort_values("cbar")
+            bad = gb[gb["success"].astype(str).str.lower() != "true"]
+            style = "-" if bound == "upper" else ":"
+            ax.plot(ok["cbar"], 100 * ok["boundary_m"], style, marker="o", ms=4, color=colours.get(cond),
+                    label=f"{cond} ({bound})")
+            ax.scatter(bad["cbar"], 100 * bad["hof_boundary_m"], marker="x", color=colours.get(cond), zorder=3)
+    for cond in ("S", "Pmid", "Ppeak"):
+        rows = fsr[fsr["condition"] == cond]
+        ax.plot(rows["c_bar"], 100 * rows["boundary_m"], "-", lw=0.8, alpha=0.5, color=colours[cond])
+    ax.set_xlabel("c̄ (CoM position in BoS widths from the right boundary)")
+    ax.set_ylabel("boundary ċ/ω0 (cm, negative = rightward)")
+    ax.set_title("Feasible stability regions (× = point that failed)")
+    ax.legend(fontsize=6.5, frameon=False, ncol=2)
+    fig.tight_layout()
+    for suffix in (".svg", ".pdf"):
+        fig.savefig(base.with_suffix(suffix), metadata={"Date": None} if suffix == ".svg" else {"CreationDate": None})
+    plt.close(fig)
+
+
 def cmd_lateral(args) -> None:
     """Adjusted lateral MoS (Hof, S, Pmid, Ppeak) at P1, P2 and quiet stance; strategy per trial;
     mixed ANOVAs with Greenhouse–Geisser correction and Bonferroni post hoc; Table 6.3; figures."""
@@ -112,6 +156,7 @@ def cmd_lateral(args) -> None:
                       out / "table_6_3.tex")
     for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
         phase_figure(mos, fsr, event, out / name)
+    fsr_figure(pd.read_csv(Path(args.fsr).with_name("fsr_points.csv")), fsr, out / "figure_fsr")
     write_json_atomic({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
                        "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr)},
                       out / "lateral_meta.json")

@@ -43,8 +43,14 @@ ARTEFACTS = {
                               "Mean ± SE across participants; brackets: Bonferroni-significant pairs."),
     "study1/mos_peak_summary.csv": ("study1", "MoS_peak per model and direction",
                                     "Mean (SD) over trials of MoS_peak (m), each definition named."),
-    "fsr/fsr_table.csv": ("study2", "Feasible stability regions", "Boundary of each condition and c̄ beside Hof's."),
-    "fsr/figure_fsr.svg": ("study2", "FSR boundaries", "ċ/ω0 boundary against normalised CoM position c̄."),
+    "fsr/fsr_points.csv": ("study2", "Feasible stability regions beside Hof's",
+                           "Every FSR point: boundary ċ/ω0 (m, negative = rightward) and Hof's, solver status, "
+                           "iterations, objective, constraint violation, wall time, starts; failed points are "
+                           "marked failed and left out of the continuous FSR."),
+    "lateral/figure_fsr.svg": ("study2", "FSR boundaries", "Boundary ċ/ω0 (cm) against c̄ for every condition, "
+                               "beside Hof's; × marks a point that failed."),
+    "lateral/strategy_qc.csv": ("qc", "Strategy per large leftward trial", "fBoS (counterbalance) or ΔBoS (step) "
+                                "from the right BoS boundary's displacement, with the evidence and P1/P2 frames."),
     "lateral/table_6_3.csv": ("study2", "Table 6.3 — adjusted lateral MoS", "Mean ± SD per condition, strategy and FSR model."),
     "lateral/anova.csv": ("study2", "Mixed ANOVAs", "Within: FSR model; between: strategy."),
     "lateral/figure_6_4.svg": ("study2", "Figure 6.4 — states at P1", "FSR boundaries with every trial's state at P1."),

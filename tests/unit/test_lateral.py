@@ -35,7 +35,7 @@ def test_boundary_scales_with_the_participants_bos_width():
                         "l_b_m": 0.5})
     f = boundary_function(fsr, "S")
     assert f(0.5, 0.5) == pytest.approx(-0.3) and f(0.5, 0.25) == pytest.approx(-0.15)
-    assert f(1.2, 0.5) == pytest.approx(-0.58)  # linear extension of the end segment
+    assert np.isnan(f(1.2, 0.5))  # never extrapolated beyond the converged range
     with pytest.raises(ValueError, match="no condition 'Pmid'"):
         boundary_function(fsr, "Pmid")
 

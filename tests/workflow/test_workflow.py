@@ -76,7 +76,16 @@ def test_reduced_main_job_end_to_end(root, tmp_path):
     anova = pd.read_csv(results / "study1/anova.csv")
     assert set(anova["direction"]) == {"forward", "backward", "left", "right"}
     assert (anova["n"] == 3).all()
+    points = pd.read_csv(results / "fsr/fsr_points.csv")
+    assert set(points["condition"]) == {"S", "S_left", "S_right", "Pmid", "Ppeak"}
+    converged = points[points["status"] == "Solve_Succeeded"]
+    assert (converged["max_violation"] < 1e-6).all()
+    mos = pd.read_csv(results / "lateral/mos.csv")
+    assert set(mos["event"]) == {"P1", "P2", "quiet"}
+    hof = mos[mos["fsr_model"] == "Hof"]
+    assert hof["mos_cm"].notna().mean() > 0.9
     index = (results / "reports/index.html").read_text()
     assert "These data are simulated" in index and "Table 4.3" in index
+    assert "Feasible stability regions beside Hof" in index and "Table 6.3" in index
     # quiet + 16 small + 4 large per participant (the static calibration trial is not recorded)
     assert len(list((results / "reports/recordings").glob("P0*/*.rrd"))) == 3 * (1 + 16 + 4)

@@ -7,9 +7,28 @@ wildcard_constraints:
     condition="|".join(FSR_CONDITIONS),
 
 
-rule fsr_solve:
+localrules:
+    fsr_model,
+
+
+rule fsr_model:
     input:
         model=config["fsr"]["model"],
+    output:
+        f"{RESULTS}/fsr/ocp_model.resolved.yaml",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/fsr/ocp_model.log",
+    params:
+        overrides=config["fsr"]["overrides"],
+    script:
+        "../scripts/write_ocp_model.py"
+
+
+rule fsr_solve:
+    input:
+        model=rules.fsr_model.output[0],
     output:
         f"{RESULTS}/fsr/batches/{{condition}}.csv",
     conda:
@@ -29,7 +48,7 @@ rule fsr_solve:
 
 rule fsr_combine:
     input:
-        model=config["fsr"]["model"],
+        model=rules.fsr_model.output[0],
         batches=expand(f"{RESULTS}/fsr/batches/{{condition}}.csv", condition=FSR_CONDITIONS),
     output:
         points=report(f"{RESULTS}/fsr/fsr_points.csv", caption="../report/fsr_points.rst", category="Study 2"),

@@ -6,13 +6,15 @@ rule lateral_mos:
         cfg=rules.resolved_config.output[0],
         qc=f"{RESULTS}/study1/qc.parquet",
         fsr=f"{RESULTS}/fsr/fsr_continuous.csv",
+        points=f"{RESULTS}/fsr/fsr_points.csv",
     output:
         mos=f"{RESULTS}/lateral/mos.csv",
         anova=report(f"{RESULTS}/lateral/anova.csv", caption="../report/lateral_anova.rst", category="Study 2"),
         table=report(f"{RESULTS}/lateral/table_6_3.csv", caption="../report/table_6_3.rst", category="Study 2"),
         figure_p1=report(f"{RESULTS}/lateral/figure_6_4.svg", caption="../report/figure_6_4.rst", category="Study 2"),
         figure_p2=report(f"{RESULTS}/lateral/figure_6_6.svg", caption="../report/figure_6_6.rst", category="Study 2"),
-        other=multiext(f"{RESULTS}/lateral/", "strategy_qc.csv", "posthoc.csv", "outliers.csv",
+        figure_fsr=report(f"{RESULTS}/lateral/figure_fsr.svg", caption="../report/figure_fsr.rst", category="Study 2"),
+        other=multiext(f"{RESULTS}/lateral/", "figure_fsr.pdf", "strategy_qc.csv", "posthoc.csv", "outliers.csv",
                        "table_6_3.tex", "figure_6_4.pdf", "figure_6_6.pdf", "lateral_meta.json"),
     conda:
         "../envs/stabmargin.yaml"

@@ -130,5 +130,9 @@ properties:
     properties:
       enabled: {description: Compute the FSR stages., type: boolean, default: true}
       model: {description: Optimal-control model parameter file (YAML)., type: string, default: config/ocp_model.yaml}
+      overrides:
+        description: "Parameters of the model file to change for this run, by dotted path, e.g. {fsr.starts_per_point: 1, fsr.cbar_S: [0.75, 1.0], joints.hip.peak_torque_Nm_per_kg.positive: 1.8}; the run's resolved file is results/fsr/ocp_model.resolved.yaml."
+        type: object
+        default: {}
   results_dir: {description: Folder of derived files (git-ignored)., type: string, default: results}
   reports_dir: {description: Folder of the HTML reports and recordings., type: string, default: reports}

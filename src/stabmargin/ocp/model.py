@@ -97,13 +97,30 @@ def derive_segments(cfg: dict) -> dict:
         foot_width_m=wf, stance_width_m=wp)
 
 
+def read_model_config(path: str | Path | None = None, overrides: dict | None = None) -> dict:
+    """The parsed parameter YAML with dotted-path overrides applied, e.g.
+    ``{"joints.hip.peak_torque_Nm_per_kg.positive": 1.8, "fsr.starts_per_point": 1}``.
+
+    An override must name an existing key: a typo is an error, not a silently ignored setting.
+    """
+    path = Path(path or default_config_path())
+    cfg = yaml.safe_load(path.read_text())
+    for dotted, value in (overrides or {}).items():
+        *parents, key = dotted.split(".")
+        node = cfg
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+            if node is None:
+                break
+        if not isinstance(node, dict) or key not in node:
+            raise KeyError(f"{path}: override '{dotted}' names no existing parameter")
+        node[key] = value
+    return cfg
+
+
 def load_params(path: str | Path | None = None, overrides: dict | None = None) -> Params:
     """Read the YAML parameter file (default ``config/ocp_model.yaml``) into :class:`Params`."""
-    cfg = yaml.safe_load(Path(path or default_config_path()).read_text())
-    for k, v in (overrides or {}).items():  # shallow "section.key" overrides, e.g. for tests
-        sec, key = k.split(".", 1)
-        cfg[sec][key] = v
-    return params_from_dict(cfg)
+    return params_from_dict(read_model_config(path, overrides))
 
 
 def params_from_dict(cfg: dict) -> Params:
