@@ -79,7 +79,7 @@ def figures(folder: Path, out: Path) -> None:
         axes[0, col].plot(time_s, 100 * t[f"platform_{axis}_m"], color="gray", label="platform")
         axes[0, col].set_title(f"{r.participant} {r.trial} ({r.strategy})")
         axes[0, col].set_ylabel(f"{axis} rel. platform (cm)")
-        axes[1, col].plot(time_s, 100 * t[f"com_z_m"], label="CoM height")
+        axes[1, col].plot(time_s, 100 * t["com_z_m"], label="CoM height")
         axes[1, col].set_xlabel("time from onset (s)")
         axes[1, col].set_ylabel("z (cm)")
     axes[0, 0].legend()

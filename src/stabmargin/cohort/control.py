@@ -5,7 +5,7 @@ All arrays are batched over trials (first axis B) or participants (first axis P)
 from __future__ import annotations
 
 import numpy as np
-from .chain import Chain, accelerations, com_velocity
+from .chain import Chain, com_velocity
 
 def feedforward(chain: Chain, q_eq: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Joint torques (B, n_joints) holding the posture ``q_eq`` static (least-norm if redundant)."""
