@@ -166,9 +166,6 @@ def _recordings(reports: Path, out: Path) -> list[dict]:
             path = index.parent / rec["file"]
             if path.is_file():
                 found.append({**rec, "href": Path(path).relative_to(out).as_posix()})
-    for path in sorted((reports / "recordings" / "fsr").glob("*.rrd")):
-        found.append({"participant": "FSR", "trial": path.stem, "condition": "fsr", "direction": "",
-                      "href": path.relative_to(out).as_posix()})
     return found
 
 

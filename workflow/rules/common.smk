@@ -39,7 +39,8 @@ def report_inputs():
         f"{RESULTS}/study1/trial_outcomes.parquet",
         f"{RESULTS}/study1/qc_summary.csv",
         *([f"{RESULTS}/study1/anova.csv"] if HAS_PERTURBATIONS else []),
-        *([f"{RESULTS}/fsr/fsr_points.csv"] if config["fsr"]["enabled"] else []),
+        *([f"{RESULTS}/fsr/fsr_points.csv", f"{REPORTS}/recordings/fsr/index.json"]
+          if config["fsr"]["enabled"] else []),
         *([f"{RESULTS}/lateral/mos.csv"] if config["fsr"]["enabled"] and HAS_PERTURBATIONS else []),
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]

@@ -30,7 +30,8 @@ rule fsr_solve:
     input:
         model=rules.fsr_model.output[0],
     output:
-        f"{RESULTS}/fsr/batches/{{condition}}.csv",
+        batch=f"{RESULTS}/fsr/batches/{{condition}}.csv",
+        solutions=directory(f"{RESULTS}/fsr/solutions/{{condition}}"),
     conda:
         "../envs/stabmargin.yaml"
     log:
@@ -43,7 +44,7 @@ rule fsr_solve:
     # of the spline by fsr_combine), which is a result, not a crash.
     shell:
         "python -m stabmargin fsr solve --config {input.model} --condition {wildcards.condition} "
-        "--out {output} > {log} 2>&1 || [ $? -eq 3 ]"
+        "--out {output.batch} --solutions-dir {output.solutions} > {log} 2>&1 || [ $? -eq 3 ]"
 
 
 rule fsr_combine:
@@ -62,3 +63,21 @@ rule fsr_combine:
     shell:
         "python -m stabmargin fsr combine --config {input.model} --out-dir {params.out_dir} "
         "{input.batches} > {log} 2>&1"
+
+
+rule fsr_record:
+    input:
+        model=rules.fsr_model.output[0],
+        continuous=rules.fsr_combine.output.continuous,
+        solutions=expand(f"{RESULTS}/fsr/solutions/{{condition}}", condition=FSR_CONDITIONS),
+    output:
+        f"{REPORTS}/recordings/fsr/index.json",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/fsr/record.log",
+    params:
+        out_dir=lambda wc, output: Path(output[0]).parent,
+    shell:
+        "python -m stabmargin fsr record --config {input.model} --continuous {input.continuous} "
+        "--out-dir {params.out_dir} {input.solutions} > {log} 2>&1"

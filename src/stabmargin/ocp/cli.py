@@ -37,9 +37,16 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     s.add_argument("--bound", default=None, choices=["upper", "lower"])
     s.add_argument("--starts", type=int, default=None, help="starts per point (config default)")
     s.add_argument("--out", required=True)
+    s.add_argument("--solutions-dir", default=None,
+                   help="also store each converged solution (t, X, U) as .npz here, for recordings")
     c = sub.add_parser("combine", parents=[common], help="batch CSVs -> fsr_points + continuous")
     c.add_argument("inputs", nargs="+")
     c.add_argument("--out-dir", required=True)
+    rec = sub.add_parser("record", parents=[common], help="rerun recordings of stored solutions")
+    rec.add_argument("solutions", nargs="*",
+                     help=".npz files written by solve --solutions-dir, or folders of them")
+    rec.add_argument("--continuous", required=True, help="fsr_continuous.csv (the boundary drawn)")
+    rec.add_argument("--out-dir", required=True)
     r = sub.add_parser("run", parents=[common], help="solve everything and combine")
     r.add_argument("--out-dir", required=True)
     r.add_argument("--workers", type=int, default=None)
@@ -63,6 +70,19 @@ def write_rows(rows, path) -> pd.DataFrame:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(path, index=False)
     return df
+
+
+def save_solutions(rows, out_dir: Path) -> None:
+    """Store the trajectory of every converged row as ``<condition>_<bound>_<cbar>.npz``."""
+    from .recordings import save_solution
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for r in rows:
+        if "_trajectory" in r:
+            name = f"{r['condition']}_{r['bound']}_{r['cbar']:.2f}.npz"
+            save_solution(out_dir / name, r["_trajectory"],
+                          {"condition": r["condition"], "bound": r["bound"], "cbar": r["cbar"],
+                           "boundary_m": r["boundary_m"]})
 
 
 def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -103,10 +123,24 @@ def run(args) -> int:
         cbars = [float(x) for x in args.cbar.split(",")] if args.cbar else None
         bounds = [args.bound] if args.bound else None
         rows = solve_condition(args.condition, cfg, cbars, bounds, args.starts)
+        if args.solutions_dir:
+            save_solutions(rows, Path(args.solutions_dir))
         df = write_rows(rows, args.out)
         print(df[["condition", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]
               .to_string(index=False))
         return 0 if all(r.get("success") for r in rows) else 3  # 3: some points failed
+    if cmd == "record":
+        from ..atomic import write_json_atomic
+        from .model import Model, params_from_dict
+        from .recordings import record_solutions
+
+        out = Path(args.out_dir)
+        files = [f for p in map(Path, args.solutions) for f in (sorted(p.glob("*.npz")) if p.is_dir() else [p])]
+        index = record_solutions(Model(params_from_dict(cfg)), files,
+                                 pd.read_csv(args.continuous), out)
+        write_json_atomic({"recordings": index}, out / "index.json")
+        print(f"fsr record: {len(index)} recordings -> {out}")
+        return 0
     if cmd == "combine":
         df, _ = combine(args.inputs, args.out_dir, cfg)
         print(df[["condition", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]

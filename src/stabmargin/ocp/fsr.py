@@ -122,6 +122,8 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
                wall_time_s=time.perf_counter() - t0)
     if main.cond.initial_contact == "ss":
         row["t_switch_s"] = np.nan
+    if best.success:  # kept for recordings; never written to the CSV (not one of its columns)
+        row["_trajectory"] = best.ocp.trajectory(best.w)
     return row, ((best.ocp, best.w) if best.success else None)
 
 

@@ -1,0 +1,83 @@
+"""Rerun recordings of FSR solutions: the six-body model animated with CoM, CoP, joint torques and
+the phase-space path against the FSR boundary.
+
+A solution is stored by ``fsr solve --solutions-dir`` as ``<condition>_<bound>_<cbar>.npz`` with the
+node times ``t`` (n,), states ``X`` (18, n: q, q̇, activations) and controls ``U`` (8, n).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .model import Model
+
+#: model point -> recording name; the model's x axis is lateral (+ left), its y axis vertical
+POINTS = {"ankle_r": "right_ankle", "hip_r": "right_hip", "hip_l": "left_hip",
+          "ankle_l": "left_ankle", "sole_l": "left_foot_sole", "com4": "trunk_com"}
+LINKS = (("platform", "right_ankle"), ("right_ankle", "right_hip"), ("right_hip", "left_hip"),
+         ("left_hip", "left_ankle"), ("left_ankle", "left_foot_sole"),
+         ("right_hip", "trunk_com"), ("left_hip", "trunk_com"))
+TORQUES = ("right_ankle", "right_hip", "left_hip", "left_ankle")
+
+
+def save_solution(path: Path, traj: dict, meta: dict) -> None:
+    """Store one solution's node times, states and controls (and its row's identifiers)."""
+    from ..atomic import staged
+
+    with staged(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, t=traj["t"], X=traj["X"], U=traj["U"],
+                     **{k: np.asarray(v) for k, v in meta.items()})
+
+
+def solution_arrays(model: Model, t: np.ndarray, X: np.ndarray) -> dict:
+    """Per-node model points (y, z), CoM, CoP, joint torques and phase-space coordinates."""
+    p = model.p
+    q, dq, act = X[0:5].T, X[5:10].T, X[10:18].T
+    ddq = np.gradient(dq, t, axis=0)
+    pts = {name: np.zeros((len(t), 2)) for name in ["platform", *POINTS.values()]}
+    com, cop, torques = np.zeros((len(t), 2)), np.zeros(len(t)), np.zeros((len(t), 4))
+    com_vel = np.zeros(len(t))
+    for k in range(len(t)):
+        P = np.asarray(model.f_points(q[k]))
+        for i, name in enumerate(model.point_names):
+            if name in POINTS:
+                pts[POINTS[name]][k] = P[:, i]
+        pts["platform"][k] = (q[k, 0], 0.0)
+        c, cd, _ = (np.asarray(v).ravel() for v in model.f_com(q[k], dq[k], ddq[k]))
+        com[k], com_vel[k] = c, cd[0]
+        force, moment = (np.asarray(v).ravel() for v in model.f_ground(q[k], dq[k], ddq[k]))
+        # the net ground reaction acts at (x_cop, 0): its moment about the origin is x_cop·F_z
+        cop[k] = moment[0] / force[1] if abs(force[1]) > 1e-9 else np.nan
+        torques[k] = np.asarray(model.joint_torques(q[k], dq[k], act[k])).ravel()
+    c_bar = (com[:, 0] - q[:, 0] + 0.5 * p.foot_width_m) / p.bos_width_m
+    xcom_velocity_m = (com_vel - dq[:, 0]) / p.omega0_per_s
+    return {"points": pts, "com": com, "cop": cop, "c_bar": c_bar,
+            "xcom_velocity_m": xcom_velocity_m,
+            "torques": {name: torques[:, j] for j, name in enumerate(TORQUES)}}
+
+
+def record_solutions(model: Model, solution_files: list[Path], continuous: pd.DataFrame,
+                     out_dir: Path) -> list[dict]:
+    """One .rrd per stored solution, with the condition's continuous FSR as the boundary."""
+    from ..recording_fsr import write_fsr_recording
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    index = []
+    for path in sorted(solution_files):
+        sol = np.load(path)
+        condition = str(sol["condition"])
+        arrays = solution_arrays(model, sol["t"], sol["X"])
+        column = condition if condition in continuous.columns else "Hof"
+        boundary = (continuous["cbar"].to_numpy(), continuous[column].to_numpy())
+        rrd = out_dir / f"{path.stem}.rrd"
+        write_fsr_recording(rrd, time_s=sol["t"], body_points_m=arrays["points"],
+                            com_m=arrays["com"], cop_m=arrays["cop"], joint_torques_nm=arrays["torques"],
+                            phase_path=(arrays["c_bar"], arrays["xcom_velocity_m"]),
+                            fsr_boundary=boundary, label=f"FSR {condition} {sol['bound']} c̄={float(sol['cbar']):g}",
+                            links=LINKS, recording_id=path.stem)
+        index.append({"participant": "FSR", "trial": path.stem, "condition": condition,
+                      "direction": str(sol["bound"]), "file": rrd.name})
+    return index
