@@ -88,7 +88,7 @@ def test_reduced_main_job_end_to_end(root, tmp_path):
     assert "These data are simulated" in index and "Table 4.3" in index
     assert "Feasible stability regions beside Hof" in index and "Table 6.3" in index
     fsr_recordings = sorted((results / "reports/recordings/fsr").glob("*.rrd"))
-    assert len(fsr_recordings) == (converged["bound"].notna()).sum()
+    assert len(fsr_recordings) == len(converged)
     assert "recordings/fsr/" in index
     verify_rrd(fsr_recordings[0])
     # quiet + 16 small + 4 large per participant (the static calibration trial is not recorded)
