@@ -29,7 +29,6 @@ import argparse
 import json
 import os
 import platform
-import shutil
 import statistics
 import subprocess
 import sys
@@ -38,26 +37,14 @@ import time
 from pathlib import Path
 
 import yaml
+from stabmargin.sandbox import copy_workflow, workflow_env  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
-# The jobs' `python -m stabmargin` must be this checkout's code, not whatever checkout the
-# venv's editable install points at (SLURM jobs inherit the environment: sbatch --export=ALL).
-ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
-       "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT / "src"), os.environ.get("PYTHONPATH")]))}
+# jobs run this checkout's code (SLURM jobs inherit the environment: sbatch --export=ALL)
+ENV = workflow_env(ROOT)
 RESULTS = ROOT / "bench" / "results" / "workflow.txt"
 NOOP_TARGET_S = 5.0
-
-
-def copy_workflow(dst: Path) -> Path:
-    for part in ("Snakefile", "workflow", "config", "data/real"):
-        src, out = ROOT / part, dst / part
-        if src.is_dir():
-            shutil.copytree(src, out)
-        else:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy(src, out)
-    return dst
 
 
 def snakemake(cwd: Path, config: str, cores: int) -> tuple[float, float, float, str]:
@@ -106,7 +93,7 @@ def one_cold_run(config: str, cores: int, config_text: str | None = None) -> dic
     """A cold run and a no-op rerun in a fresh copy; config_text, if given, is written to
     `config` inside the copy first (a derived config never lands in the repository)."""
     with tempfile.TemporaryDirectory(prefix="bench-workflow-") as tmp:
-        wd = copy_workflow(Path(tmp))
+        wd = copy_workflow(Path(tmp), ROOT)
         if config_text is not None:
             (wd / config).write_text(config_text)
         cold, e0, e1, _ = snakemake(wd, config, cores)

@@ -1,14 +1,14 @@
 """Fixtures of the workflow tests: a copy of the workflow and one shared end-to-end run."""
-import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from stabmargin.sandbox import copy_workflow, workflow_env
+
 BIN = Path(sys.executable).parent
-ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+ENV = workflow_env()
 
 
 def snakemake(cwd, *args, check=True):
@@ -19,20 +19,10 @@ def snakemake(cwd, *args, check=True):
     return result
 
 
-def copy_workflow(root, dest):
-    for part in ("Snakefile", "workflow", "config", "data/real"):
-        src, dst = root / part, dest / part
-        if src.is_dir():
-            shutil.copytree(src, dst)
-        else:
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy(src, dst)
-
-
 @pytest.fixture()
 def workdir(root, tmp_path):
     """A copy of the workflow with the real Plug-in Gait example data."""
-    copy_workflow(root, tmp_path)
+    copy_workflow(tmp_path, root)
     return tmp_path
 
 
@@ -40,6 +30,6 @@ def workdir(root, tmp_path):
 def pig_run(root, tmp_path_factory):
     """One end-to-end run of the Plug-in Gait example, shared by the tests that inspect it."""
     workdir = tmp_path_factory.mktemp("pig")
-    copy_workflow(root, workdir)
+    copy_workflow(workdir, root)
     snakemake(workdir, "--cores", "2", "--configfile", "config/config.plugin_gait.yaml")
     return workdir

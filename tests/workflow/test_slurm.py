@@ -24,6 +24,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from stabmargin.sandbox import copy_workflow, workflow_env
 
 pytestmark = pytest.mark.slurm
 
@@ -31,10 +32,8 @@ ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "workflow" / "scripts" / "slurm_cluster.sh"
 CONFIG = "config/config.plugin_gait.yaml"
 BIN = Path(sys.executable).parent
-# The jobs' `python -m stabmargin` must be this checkout's code, not whatever checkout the
-# venv's editable install points at (SLURM jobs inherit the environment: sbatch --export=ALL).
-ENV = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
-       "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT / "src"), os.environ.get("PYTHONPATH")]))}
+# jobs run this checkout's code (SLURM jobs inherit the environment: sbatch --export=ALL)
+ENV = workflow_env(ROOT)
 # Generous: the run takes 40-110 s here; the limit only stops a wedged cluster (e.g. a job
 # pending forever because it asks for more than the node has) from hanging the suite.
 RUN_TIMEOUT_S = 600
@@ -95,17 +94,6 @@ def slurm_cluster():
         assert stop.returncode == 0, f"slurm_cluster.sh stop failed:\n{stop.stdout}\n{stop.stderr}"
 
 
-def _copy_workflow(dst: Path) -> Path:
-    for part in ("Snakefile", "workflow", "config", "data/real"):
-        src, out = ROOT / part, dst / part
-        if src.is_dir():
-            shutil.copytree(src, out)
-        else:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy(src, out)
-    return dst
-
-
 def _snakemake(cwd: Path, *args: str) -> str:
     """Run snakemake; on a timeout send SIGINT first so the slurm executor cancels its jobs."""
     proc = subprocess.Popen([str(BIN / "snakemake"), *args], cwd=cwd, env=ENV,
@@ -157,8 +145,8 @@ def _normalised(df: pd.DataFrame, workdir: Path) -> pd.DataFrame:
 
 
 def test_slurm_run_matches_local_run(slurm_cluster, tmp_path):
-    on_slurm = _copy_workflow(tmp_path / "slurm")
-    local = _copy_workflow(tmp_path / "local")
+    on_slurm = copy_workflow(tmp_path / "slurm")
+    local = copy_workflow(tmp_path / "local")
 
     # The profile as shipped, except that a group job may not ask for more CPUs than this
     # node has (the profile's `cores` caps a submitted job's CPUs; a bigger request would pend

@@ -70,7 +70,7 @@ def test_unreadable_trial_fails_cleanly_with_no_partial_output(workdir):
 
 def test_reduced_main_job_end_to_end(root, tmp_path):
     """The main job on 3 simulated participants: cohort, trial chain, statistics, report."""
-    copy_workflow(root, tmp_path)
+    copy_workflow(tmp_path, root)
     snakemake(tmp_path, "--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
     results = tmp_path / "results/ci"
     anova = pd.read_csv(results / "study1/anova.csv")

@@ -27,14 +27,3 @@ def run(args: argparse.Namespace) -> int:
     summary = generate(args.out, cfg, args.participants, args.segment_model)
     print(json.dumps(summary, indent=1))
     return 0
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="stabmargin")
-    add_parser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    return args.func(args)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -157,15 +157,3 @@ def run(args) -> int:
                   "winning_start"]].to_string(index=False))
         return 0
     raise ValueError(cmd)
-
-
-def main(argv=None) -> int:
-    """Stand-alone entry: ``python -m stabmargin.ocp.cli fsr ...``."""
-    ap = argparse.ArgumentParser(prog="stabmargin")
-    add_parser(ap.add_subparsers(dest="command", required=True))
-    args = ap.parse_args(argv)
-    return args.func(args)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
