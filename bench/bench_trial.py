@@ -27,6 +27,7 @@ from stabmargin.trial import TrialSettings, kinematics, model_series  # noqa: E4
 MARKERSET = MarkerSet.from_yaml(ROOT / "config/markersets/plugin_gait.yaml")
 MODEL = SegmentModel.from_yaml(ROOT / "config/segment_models/winter_variants.yaml")
 SETTINGS = TrialSettings()
+MARKERS = MARKERSET.referenced_markers()
 
 
 def median_time(fn, repeats: int) -> float:
@@ -40,7 +41,7 @@ def median_time(fn, repeats: int) -> float:
 
 
 def ours(path: Path) -> None:
-    kin = kinematics(read_c3d(path), MARKERSET, SETTINGS)
+    kin = kinematics(read_c3d(path, markers=MARKERS), MARKERSET, SETTINGS)
     model_series(kin, MODEL, SETTINGS, troch_height_m=0.85)
 
 

@@ -32,12 +32,13 @@ class Setup:
                    TrialSettings.from_config(cfg), cfg.get("axis_map", {"x": "+x", "y": "+y", "z": "+z"}))
 
 
-def read_all(trials: pd.DataFrame, axis_map: dict) -> dict[str, MarkerData]:
-    """Read every trial's C3D file; raise one error naming every unreadable file."""
+def read_all(trials: pd.DataFrame, axis_map: dict, markers: list[str] | None = None) -> dict[str, MarkerData]:
+    """Read every trial's C3D file (only ``markers``, if given); raise one error naming every
+    unreadable file."""
     data, problems = {}, []
     for row in trials.itertuples():
         try:
-            data[row.trial] = read_c3d(row.path, axis_map)
+            data[row.trial] = read_c3d(row.path, axis_map, markers=markers)
         except C3DReadError as exc:
             problems.append(str(exc))
     if problems:
@@ -76,7 +77,7 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     setup = Setup.from_config(cfg)
     pid = participant["participant"]
     trials = trials[trials["include"]]
-    data = read_all(trials, setup.axis_map)
+    data = read_all(trials, setup.axis_map, setup.markerset.referenced_markers())
     calibration = {}
     if setup.markerset.cluster_definitions():
         static = trials[trials["condition"] == "static"]

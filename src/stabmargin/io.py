@@ -89,7 +89,7 @@ def _unit_scale(path: Path, units: str) -> float:
 
 
 def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
-             strip_prefix: bool = True) -> MarkerData:
+             strip_prefix: bool = True, markers: list[str] | None = None) -> MarkerData:
     """Read the marker trajectories of a C3D file.
 
     Parameters
@@ -97,6 +97,8 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
     path : path of the C3D file.
     axis_map : lab axis -> signed file axis (default identity).
     strip_prefix : drop a ``Subject:`` prefix from labels (Vicon Nexus style).
+    markers : keep only these labels (those the file has, in this order); default all. Selecting
+        before the unit and axis conversion keeps files with many model outputs cheap.
 
     Raises
     ------
@@ -130,11 +132,17 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
         raise C3DReadError(f"{path}: POINT:RATE {rate_hz} is not positive")
     if strip_prefix:
         labels = [lab.split(":")[-1] for lab in labels]
-    xyz = np.transpose(raw[:3], (2, 1, 0)) * _unit_scale(path, units)
-    invalid = np.transpose(residuals[0] < 0, (1, 0)) | np.isnan(xyz).any(axis=2)
+    columns = np.arange(len(labels))
+    if markers is not None:
+        position = {lab: j for j, lab in enumerate(labels)}
+        columns = np.array([position[m] for m in markers if m in position], dtype=int)
+        labels = [labels[j] for j in columns]
+    xyz = np.transpose(raw[:3, columns], (2, 1, 0)) * _unit_scale(path, units)
+    invalid = np.transpose(residuals[0, columns] < 0, (1, 0)) | np.isnan(xyz).any(axis=2)
     xyz[invalid] = np.nan
     rot = parse_axis_map(axis_map or {"x": "+x", "y": "+y", "z": "+z"})
-    xyz = xyz @ rot.T
+    if not np.array_equal(rot, np.eye(3)):
+        xyz = xyz @ rot.T
     return MarkerData(points_m=xyz, labels=labels, rate_hz=rate_hz, first_frame=first_frame,
                       source=str(path), meta={"units_in_file": units})
 

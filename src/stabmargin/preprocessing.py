@@ -106,11 +106,11 @@ def lowpass(data: np.ndarray, cutoff_hz: float, rate_hz: float, order: int = 4,
     valid = ~np.isnan(flat)
     # Columns with the same runs of valid samples (x, y, z of a marker; unbroken markers) are
     # filtered together: one filtfilt call per distinct run, not per column.
-    groups: dict[tuple, list[int]] = {}
+    groups: dict[bytes, list[int]] = {}
     for col in range(flat.shape[1]):
-        groups.setdefault(tuple(find_runs(valid[:, col])), []).append(col)
-    for runs, cols in groups.items():
-        for start, stop in runs:
+        groups.setdefault(np.packbits(valid[:, col]).tobytes(), []).append(col)
+    for cols in groups.values():
+        for start, stop in find_runs(valid[:, cols[0]]):
             if stop - start > padlen:
                 out[start:stop, cols] = signal.filtfilt(b, a, flat[start:stop, cols], axis=0,
                                                         padlen=padlen)
