@@ -46,23 +46,26 @@ def rerun_executable() -> Path:
     return exe
 
 
-def verify_rrd(path: str | Path) -> None:
-    """Check that a .rrd file loads in this Rerun version (``rerun rrd verify``).
+def verify_rrd(*paths: str | Path) -> None:
+    """Check that .rrd files load in this Rerun version (one ``rerun rrd verify`` for all).
 
     Parameters
     ----------
-    path : str or Path
-        The .rrd file.
+    *paths : str or Path
+        The .rrd files.
 
     Raises
     ------
     RuntimeError
         If the verifier exits non-zero; the message holds its stdout and stderr.
     """
-    proc = subprocess.run([str(rerun_executable()), "rrd", "verify", str(path)],
-                          capture_output=True, text=True, timeout=120)
+    if not paths:
+        raise ValueError("verify_rrd: no file given")
+    proc = subprocess.run([str(rerun_executable()), "rrd", "verify", *map(str, paths)],
+                          capture_output=True, text=True, timeout=600)
     if proc.returncode != 0:
-        raise RuntimeError(f"rerun rrd verify failed for {path} (exit {proc.returncode}):\n"
+        raise RuntimeError(f"rerun rrd verify failed for {', '.join(map(str, paths))} "
+                           f"(exit {proc.returncode}):\n"
                            f"{proc.stdout}\n{proc.stderr}")
 
 

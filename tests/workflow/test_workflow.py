@@ -34,7 +34,7 @@ def test_plugin_gait_example_end_to_end(pig_run):
     assert (workdir / "results/plugin_gait/logs/study1/participants/BTK01.log").exists()
     recordings = workdir / "reports/plugin_gait/recordings"
     assert sorted(p.name for p in (recordings / "PYCGM01").glob("*.rrd")) == ["static.rrd", "walk.rrd"]
-    verify_rrd(recordings / "BTK01" / "walk.rrd")
+    verify_rrd(*sorted(recordings.glob("*/*.rrd")))
     # Snakemake's own report works on the run
     snakemake(workdir, "--configfile", "config/config.plugin_gait.yaml", "--report", "smk-report.html")
     assert (workdir / "smk-report.html").stat().st_size > 10_000
@@ -90,6 +90,7 @@ def test_reduced_main_job_end_to_end(root, tmp_path):
     fsr_recordings = sorted((results / "reports/recordings/fsr").glob("*.rrd"))
     assert len(fsr_recordings) == len(converged)
     assert "recordings/fsr/" in index
-    verify_rrd(fsr_recordings[0])
+    # every recording of the run loads in this Rerun version
+    verify_rrd(*sorted((results / "reports/recordings").glob("*/*.rrd")))
     # quiet + 16 small + 4 large per participant (the static calibration trial is not recorded)
     assert len(list((results / "reports/recordings").glob("P0*/*.rrd"))) == 3 * (1 + 16 + 4)

@@ -9,6 +9,7 @@ with status ``defined``).
 from __future__ import annotations
 
 import multiprocessing as mp
+import sys
 import time
 import warnings
 
@@ -122,6 +123,9 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
                wall_time_s=time.perf_counter() - t0)
     if main.cond.initial_contact == "ss":
         row["t_switch_s"] = np.nan
+    # progress of a long FSR run, one line per point (the job's log; `tail -f` it)
+    print(f"fsr {row['condition']} c̄={cbar:g} {bound}: {row['status']} after {row['starts_tried']} "
+          f"start(s), {row['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
     if best.success:  # kept for recordings; never written to the CSV (not one of its columns)
         row["_trajectory"] = best.ocp.trajectory(best.w)
     return row, ((best.ocp, best.w) if best.success else None)
