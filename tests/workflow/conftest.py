@@ -33,3 +33,12 @@ def pig_run(root, tmp_path_factory):
     copy_workflow(workdir, root)
     snakemake(workdir, "--cores", "2", "--configfile", "config/config.plugin_gait.yaml")
     return workdir
+
+
+@pytest.fixture(scope="session")
+def reduced_run(root, tmp_path_factory):
+    """The main job on its reduced configuration (3 simulated participants, coarse FSR)."""
+    workdir = tmp_path_factory.mktemp("reduced")
+    copy_workflow(workdir, root)
+    snakemake(workdir, "--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
+    return workdir

@@ -6,6 +6,7 @@ import tempfile
 from html.parser import HTMLParser
 from urllib.parse import unquote, urlparse
 
+import pytest
 import yaml
 
 from stabmargin.anthropometry import SegmentModel
@@ -39,10 +40,13 @@ def test_methods_text_follows_the_configuration(root):
     assert before != after
 
 
-def test_report_opens_without_console_errors_or_broken_links(pig_run, tmp_path):
+@pytest.mark.parametrize("run, index_path", [("reduced_run", "results/ci/reports/index.html"),
+                                             ("pig_run", "reports/plugin_gait/index.html")])
+def test_report_opens_without_console_errors_or_broken_links(run, index_path, request, tmp_path):
     chromium = shutil.which("chromium")
     assert chromium, "Debian's chromium is needed for this test (`apt-get install chromium`; .ci/run installs it)"
-    index = pig_run / "reports/plugin_gait/index.html"
+    workdir = request.getfixturevalue(run)
+    index = workdir / index_path
     page = index.read_text()
     parser = Links()
     parser.feed(page)
@@ -59,4 +63,4 @@ def test_report_opens_without_console_errors_or_broken_links(pig_run, tmp_path):
     console = [line for line in result.stderr.splitlines() if ":CONSOLE" in line]
     assert not console, console
     assert shot.is_file() and shot.stat().st_size > 10_000
-    shutil.copy(shot, pig_run / "report-screenshot.png")
+    shutil.copy(shot, workdir / "report-screenshot.png")

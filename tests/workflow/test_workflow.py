@@ -7,7 +7,7 @@ import pandas as pd
 
 from stabmargin.recording import verify_rrd
 
-from .conftest import ENV, copy_workflow, snakemake
+from .conftest import ENV, snakemake
 
 
 
@@ -68,11 +68,10 @@ def test_unreadable_trial_fails_cleanly_with_no_partial_output(workdir):
     assert not (workdir / "out").exists()
 
 
-def test_reduced_main_job_end_to_end(root, tmp_path):
-    """The main job on 3 simulated participants: cohort, trial chain, statistics, report."""
-    copy_workflow(tmp_path, root)
-    snakemake(tmp_path, "--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
-    results = tmp_path / "results/ci"
+def test_reduced_main_job_end_to_end(reduced_run):
+    """The main job on 3 simulated participants: cohort, trial chain, statistics, FSR, lateral
+    MoS, recordings, report."""
+    results = reduced_run / "results/ci"
     anova = pd.read_csv(results / "study1/anova.csv")
     assert set(anova["direction"]) == {"forward", "backward", "left", "right"}
     assert (anova["n"] == 3).all()
