@@ -103,10 +103,15 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"Bonferroni-adjusted paired t-tests, α = {cfg['statistics']['alpha']:g}.",
     ]
     if ocp:
-        solver = ocp.get("solver", {})
-        paras.append("Feasible stability regions: trapezoidal direct collocation with "
-                     f"{solver.get('n_nodes', 'N')} nodes, solved by IPOPT with exact derivatives (CasADi); "
-                     f"settings: {html.escape(json.dumps(solver, default=str))}.")
+        o, f, hip = ocp["ocp"], ocp["fsr"], ocp["joints"]["hip"]["peak_torque_Nm_per_kg"]
+        paras.append(
+            f"Feasible stability regions: trapezoidal direct collocation with {o['n_nodes']} nodes and a "
+            f"free final time in [{o['tf_bounds_s'][0]:g}, {o['tf_bounds_s'][1]:g}] s, solved by IPOPT "
+            f"(tol {o['ipopt']['tol']:g}, max {o['ipopt']['max_iter']} iterations) with exact derivatives "
+            f"(CasADi); {f['starts_per_point']} starts per point with warm starts along c̄; c̄ grid "
+            f"S {f['cbar_S']}, S′/S″ {f['cbar_single']}, perturbations {f['cbar_perturbation']}; peak hip "
+            f"torque {hip['positive']:g} (abduction) / {hip['negative']:g} (adduction) N·m/kg. A point "
+            "that failed is reported as failed and left out of the continuous FSR.")
     return paras
 
 
@@ -175,7 +180,8 @@ def build_report(cfg: dict, results_dir: str | Path, reports_dir: str | Path,
     results, out = Path(results_dir), Path(reports_dir)
     out.mkdir(parents=True, exist_ok=True)
     model = SegmentModel.from_yaml(cfg["segment_model"])
-    ocp_path = Path(cfg.get("fsr", {}).get("model", ""))
+    # the model file the run used (config/ocp_model.yaml with the run's fsr.overrides)
+    ocp_path = results / "fsr" / "ocp_model.resolved.yaml"
     ocp = yaml.safe_load(ocp_path.read_text()) if cfg["fsr"].get("enabled") and ocp_path.is_file() else None
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=True)
     page = env.get_template("report.html.j2").render(

@@ -38,6 +38,9 @@ def test_methods_text_follows_the_configuration(root):
     after = " ".join(methods_text(cfg, model))
     assert "at 6 Hz" in before and "at 8.5 Hz" in after and "Winter's correction" in after
     assert before != after
+    ocp = yaml.safe_load((root / "config/ocp_model.yaml").read_text())
+    with_fsr = " ".join(methods_text(cfg, model, ocp))
+    assert "29 nodes" in with_fsr and "IPOPT" in with_fsr and "1.29 (abduction)" in with_fsr
 
 
 @pytest.mark.parametrize("run, index_path", [("reduced_run", "results/ci/reports/index.html"),
