@@ -46,7 +46,7 @@ def read_all(trials: pd.DataFrame, axis_map: dict, markers: list[str] | None = N
     return data
 
 
-def summary_rows(series: dict, kin_rate_hz: float) -> dict[str, dict]:
+def summary_rows(series: dict) -> dict[str, dict]:
     """Whole-trial MoS summaries per model (apply to every condition, gait included)."""
     out = {}
     for model, s in series.items():
@@ -133,7 +133,7 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
     series = model_series(kin, setup.model, setup.settings, troch_m)
     ts = timeseries_table(kin, series)
     tables["timeseries"].append(ts.assign(**ids))
-    summary = summary_rows(series, kin.data.rate_hz)
+    summary = summary_rows(series)
     events = {}
     if row.condition == "perturbation":
         rows, events = perturbation_outcomes(kin, series, setup.settings, row.direction,

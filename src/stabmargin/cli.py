@@ -129,18 +129,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _plugins():
-    """Subcommands contributed by other modules (cohort, fsr, statistics, report)."""
-    found = []
-    for module in ("stabmargin.cohort.cli", "stabmargin.ocp.cli", "stabmargin.study1_cli", "stabmargin.lateral_cli",
-                   "stabmargin.report_cli"):
-        try:
-            mod = __import__(module, fromlist=["add_parser"])
-        except ModuleNotFoundError as exc:
-            if exc.name and module.startswith(exc.name):
-                continue
-            raise
-        found.append(mod.add_parser)
-    return found
+    """Subcommands registered by the stage modules (each imports its heavy dependencies lazily)."""
+    from .cohort.cli import add_parser as cohort
+    from .lateral_cli import add_parser as lateral
+    from .ocp.cli import add_parser as fsr
+    from .study1_cli import add_parser as statistics
+
+    return [cohort, statistics, fsr, lateral]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -14,13 +14,17 @@ MODEL_STYLES = {"Hof": ("k", "--"), "S": ("#1f77b4", "-"), "Pmid": ("#ff7f0e", "
 
 
 def lateral_tables(results: Path, fsr: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """ξ rows (trial × event × FSR model) and the per-trial strategy QC of the whole cohort."""
+    """ξ rows (trial × event × FSR model) and the per-trial strategy QC of the whole cohort, from
+    the CoM of the segment model's reference variant (WFM: the thesis' 13-segment Winter model)."""
+    from .anthropometry import SegmentModel
+
+    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
     qc = pd.read_parquet(results / "study1" / "qc.parquet")
     threshold = cfg["lateral"]["strategy_threshold_m"]
     rows, decisions = [], []
     for pid, trials in qc.groupby("participant"):
         ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
-                                 filters=[("model", "==", "WFM")])
+                                 filters=[("model", "==", reference)])
         for t in trials.itertuples():
             ids = {"participant": pid, "trial": t.trial}
             ts = ts_all[ts_all["trial"] == t.trial]

@@ -6,7 +6,6 @@ figure it shows, with their CSV/LaTeX/PDF exports) and links to the recordings b
 from __future__ import annotations
 
 import hashlib
-import html
 import json
 import platform
 import shutil
