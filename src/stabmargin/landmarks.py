@@ -133,13 +133,6 @@ class LandmarkResolver:
                                      f"file nor defined by marker set '{self.markerset.name}'")
         return self._cache[name]
 
-    def available(self, definition) -> bool:
-        try:
-            self._evaluate(definition, "?")
-            return True
-        except MarkerSetError:
-            return False
-
     def _evaluate(self, d: dict, name: str) -> np.ndarray:
         if isinstance(d, str):
             return self(d)
@@ -152,8 +145,10 @@ class LandmarkResolver:
             return np.mean([self(p) for p in d.get("midpoint", d.get("mean"))], axis=0)
         if "alternatives" in d:
             for alt in d["alternatives"]:
-                if self.available(alt):
+                try:  # evaluated once: the first definition whose markers are all present
                     return self._evaluate(alt, name)
+                except MarkerSetError:
+                    continue
             raise MarkerSetError(f"{self.data.source}: none of the definitions of landmark '{name}' "
                                  f"has its markers in the file: {d['alternatives']}")
         if "offset" in d:
