@@ -8,6 +8,7 @@
 Usage::
 
     PYTHONPATH=src python bench/bench_fsr.py [--starts 3] [--workers 2] [--cap-s 600]
+        [--override joints.hip.peak_torque_Nm_per_kg.positive=1.8]
         [--skip-fsr] [--skip-baseline] [--out bench/results/bench_fsr.json]
 """
 from __future__ import annotations
@@ -33,10 +34,13 @@ def bench_fsr(cfg, starts, workers, out_dir=None):
     nlp = [r for r in rows if r["status"] != "defined"]
     ok = sum(bool(r.get("success")) for r in nlp)
     solves = sum(int(r.get("starts_tried", 0)) for r in nlp)
+    t_ok = sum(float(r.get("wall_time_s", 0)) for r in nlp if r.get("success"))
+    t_failed = sum(float(r.get("wall_time_s", 0)) for r in nlp if not r.get("success"))
     print(f"[fsr] {len(nlp)} NLP points (expected {len(fsr_tasks(cfg))}), {solves} solves, "
-          f"{ok} converged, wall {wall:.1f} s on {workers} workers (target < 60 s)")
+          f"{ok} converged, wall {wall:.1f} s on {workers} workers (target < 60 s); "
+          f"solver time in converged points {t_ok:.0f} s, in failed points {t_failed:.0f} s")
     return dict(points=len(nlp), solves=solves, converged=ok, wall_s=wall, workers=workers,
-                starts=starts)
+                starts=starts, point_time_converged_s=t_ok, point_time_failed_s=t_failed)
 
 
 def _scipy_problem(ocp, par):
@@ -101,7 +105,10 @@ def bench_baseline(cfg, cap_s, condition="S_right", cbar=1.0):
 
 def main(argv=None):
     ap = argparse.ArgumentParser()
-    ap.add_argument("--config", default=None)
+    ap.add_argument("--config", default=None, help="model file (default config/ocp_model.yaml)")
+    ap.add_argument("--override", action="append", default=[], metavar="KEY=VALUE",
+                    help="dotted-path change of the model file, e.g. "
+                         "joints.hip.peak_torque_Nm_per_kg.positive=1.8 (repeatable)")
     ap.add_argument("--starts", type=int, default=3)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--cap-s", type=float, default=600.0)
@@ -110,8 +117,10 @@ def main(argv=None):
     ap.add_argument("--out", default="bench/results/bench_fsr.json")
     ap.add_argument("--fsr-out-dir", default="bench/results/fsr")
     a = ap.parse_args(argv)
-    from stabmargin.ocp.model import load_params
-    cfg = load_params(a.config).raw
+    import yaml
+    from stabmargin.ocp.model import read_model_config
+    overrides = {k: yaml.safe_load(v) for k, v in (o.split("=", 1) for o in a.override)}
+    cfg = read_model_config(a.config, overrides)
     res = {}
     if not a.skip_fsr:
         res["fsr"] = bench_fsr(cfg, a.starts, a.workers, a.fsr_out_dir)

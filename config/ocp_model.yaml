@@ -83,7 +83,7 @@ ocp:
   ds_intervals: 3            # mesh intervals of the double-support phase in (b)
   ds_min_duration_s: 0.02
   ds_max_duration_s: 0.3     # and never past (first platform event - 0.02 s)
-  ds_phase_starts: 1         # starts of (b) per point, warm-started from the best (a)
+  ds_phase_starts: 1         # of a point's starts, this many go to (b), warm-started from the best (a)
   baumgarte_per_s: 10.0      # DS acceleration-level constraint stabilisation (0 = none)
   foot_clearance_m: 0.001
   # After lift-off the 1 mm clearance is required as clearance*(1 - exp(-(t - t_lift)/tau)):
@@ -109,7 +109,14 @@ ocp:
     tol: 1.0e-8
     constr_viol_tol: 1.0e-9
     acceptable_iter: 0       # no "acceptable" early exit: only Solve_Succeeded counts
-    max_iter: 600            # converged points needed <= 550; failures stop early
+    # Iteration caps, reproducible (no wall-clock limits). Of 137 converged starts in three
+    # full runs (2026-12-17) all needed <= 158 iterations but one (S cbar=0.5 from its
+    # neighbour, 355); failing starts ran to 600 at up to 70 ms/iteration.
+    max_iter: 400
+    # A start that spends more than 50 successive iterations in IPOPT's restoration phase
+    # (minimising constraint violation: the NLP looks locally infeasible) ends as failed.
+    # Same converged points and boundaries as without it; 20 % less wall time in the benchmark.
+    max_resto_iter: 50
     mu_strategy: adaptive
     print_level: 0
 
@@ -117,7 +124,7 @@ fsr:
   cbar_S: [0.0, 0.25, 0.50, 0.75, 1.00]
   cbar_single: [1.00, 1.25, 1.50]
   cbar_perturbation: [0.0, 0.25, 0.50, 0.75, 1.00]
-  starts_per_point: 3
+  starts_per_point: 3        # solves per point, both structures (a) and (b) counted
   sweep_seed_cbar: 1.0       # warm-start sweep starts here and moves away (then a retry pass)
   continuous_step: 0.01
   workers: 2

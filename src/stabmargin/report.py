@@ -106,8 +106,12 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         paras.append(
             f"Feasible stability regions: trapezoidal direct collocation with {o['n_nodes']} nodes and a "
             f"free final time in [{o['tf_bounds_s'][0]:g}, {o['tf_bounds_s'][1]:g}] s, solved by IPOPT "
-            f"(tol {o['ipopt']['tol']:g}, max {o['ipopt']['max_iter']} iterations) with exact derivatives "
-            f"(CasADi); {f['starts_per_point']} starts per point with warm starts along c̄; c̄ grid "
+            f"(tol {o['ipopt']['tol']:g}, max {o['ipopt']['max_iter']} iterations"
+            + (f", at most {o['ipopt']['max_resto_iter']} successive restoration iterations"
+               if "max_resto_iter" in o["ipopt"] else "")
+            + f") with exact derivatives (CasADi); {f['starts_per_point']} starts per point (both NLP "
+            f"structures, lift-off at t0 and a double-support phase, counted) with warm starts along "
+            f"c̄; c̄ grid "
             f"S {f['cbar_S']}, S′/S″ {f['cbar_single']}, perturbations {f['cbar_perturbation']}; peak hip "
             f"torque {hip['positive']:g} (abduction) / {hip['negative']:g} (adduction) N·m/kg. A point "
             "that failed is reported as failed and left out of the continuous FSR.")

@@ -292,6 +292,10 @@ class CollocationOCP:
             r = self.solver(x0=w0, p=par, lbx=self.lbw, ubx=self.ubw, lbg=self.lbg, ubg=self.ubg)
             stats = self.solver.stats()
             status, iters = stats["return_status"], int(stats.get("iter_count", -1))
+            if status == "Maximum_Iterations_Exceeded" and \
+                    iters < int(self.cfg.get("ipopt", {}).get("max_iter", 3000)):
+                # IPOPT reports max_resto_iter this way: the NLP looked locally infeasible
+                status += " (restoration phase)"
             w = np.asarray(r["x"]).ravel()
         except RuntimeError as exc:  # e.g. NaN in the function evaluation
             status, iters, w = f"error: {exc}".splitlines()[0][:80], -1, w0

@@ -23,8 +23,10 @@ from .model import Model, params_from_dict
 from .verify import explicit_defects
 
 CONDITIONS = ("S", "S_left", "S_right", "Pmid", "Ppeak")
-# forward simulation after the interpolations: its PD-driven fall is rarely a good start
-START_ORDER = ("neighbour", "interp", "interp_short", "sim", "sim_short")
+# The forward simulation comes after the interpolations: its PD-driven fall is rarely a good
+# start (0 of 5 converged in the 2026-12-17 benchmark run, each costing the full max_iter).
+START_ORDER = ("neighbour", "interp", "interp_short", "interp_long", "sim", "sim_short")
+GUESS_TF_S = {"short": 0.6, "long": 1.5}
 DEFECT_TOL = 1e-6
 
 
@@ -50,7 +52,7 @@ def hof_boundary(cbar, l_b_m: float, bound: str = "upper"):
 def _guess(ocp, name, q_ref, prev, trial):
     if name == "trial":
         return trial
-    tf = 0.6 if name.endswith("short") else 1.0
+    tf = GUESS_TF_S.get(name.rpartition("_")[2], 1.0)
     if name.startswith("interp"):
         return G.interpolation_guess(ocp, q_ref, tf=tf)
     return G.simulation_guess(ocp, q_ref, tf=tf)
@@ -67,14 +69,28 @@ def _run_start(ocp, name, q_ref, beta, w0):
     return s
 
 
+def plan_starts(n_starts: int, neighbour: bool, trial: bool, ds_available: bool,
+                ds_starts: int = 1) -> tuple[list[str], int]:
+    """A point's start budget: (names of the lift-off-at-t0 starts, number of DS-phase starts).
+
+    ``n_starts`` counts every solve of the point; the DS-phase structure gets ``ds_starts`` of
+    them when it exists, but at least one start always goes to lift-off at t0.
+    """
+    names = (["trial"] if trial else []) + \
+        [n for n in START_ORDER if n != "neighbour" or neighbour]
+    n_ds = max(0, min(ds_starts, n_starts - 1)) if ds_available else 0
+    return names[:max(n_starts - n_ds, 0)], n_ds
+
+
 def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, trial=None,
                 ds_starts: int = 1) -> tuple[dict, tuple | None]:
     """Multistart solve of one point; keep the best converged start.
 
     ``ocps``: {"liftoff_t0": OCP, "ds_phase": OCP or None}. ``prev``: (ocp, w) of the nearest
-    solved neighbour. Starts of the lift-off-at-t0 structure come first (``n_starts`` of
-    START_ORDER, the neighbour first when there is one); then ``ds_starts`` starts of the
-    double-support-phase structure, warm-started from the best solution so far.
+    solved neighbour. ``n_starts`` counts every solve of the point, both structures: the last
+    ``ds_starts`` of them (never all of them) go to the double-support-phase structure,
+    warm-started from the best solution so far; the others are starts of the lift-off-at-t0
+    structure in START_ORDER (the trial first when there is one, then the neighbour).
     """
     main = ocps["liftoff_t0"]
     p = main.model.p
@@ -88,18 +104,18 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
                    wall_time_s=time.perf_counter() - t0, starts_tried=0, starts_converged=0)
         return row, None
     beta = 1.0 if bound == "upper" else -1.0
-    names = (["trial"] if trial is not None else []) + \
-        [n for n in START_ORDER if n != "neighbour" or prev is not None]
+    ds = ocps.get("ds_phase")
+    names, n_ds = plan_starts(n_starts, prev is not None, trial is not None, ds is not None,
+                              ds_starts)
     sols = []
-    for name in names[:n_starts]:
+    for name in names:
         if name == "neighbour":
             w0 = G.transfer_guess(prev[0], prev[1], main)
             w0 = G.neighbour_guess(main, w0, q_ref)
         else:
             w0 = _guess(main, name, q_ref, None, trial)
         sols.append(_run_start(main, name, q_ref, beta, w0))
-    ds = ocps.get("ds_phase")
-    for k in range(ds_starts if ds is not None else 0):
+    for k in range(n_ds):
         good = [s for s in sols if s.success]
         if good and k == 0:
             b = min(good, key=lambda s: s.objective)
@@ -153,17 +169,18 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
     seed = cfg["fsr"].get("sweep_seed_cbar", 1.0)
     rows = []
     for bound in ("upper", "lower"):
-        solved, by_cb = {}, {}
+        solved, by_cb, first_near = {}, {}, {}
         todo = sorted((t for t in tasks if t[2] == bound), key=lambda t: (abs(t[1] - seed), t[1]))
         for _, cb, b in todo:
             near = min(solved, key=lambda c: abs(c - cb)) if solved else None
             row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), ds_starts=ds_starts)
-            by_cb[cb] = row
+            by_cb[cb], first_near[cb] = row, near
             if sol is not None:
                 solved[cb], row["neighbour_cbar"] = sol, near
-        for _, cb, b in todo:  # retry pass
+        for _, cb, b in todo:  # retry pass, only from a neighbour the first pass did not have
             near = min((c for c in solved if c != cb), key=lambda c: abs(c - cb), default=None)
-            if by_cb[cb]["success"] or near is None or not by_cb[cb].get("starts_tried"):
+            if by_cb[cb]["success"] or near is None or not by_cb[cb].get("starts_tried") \
+                    or near == first_near[cb]:
                 continue
             row, sol = solve_point(ocps, cb, b, 1, solved[near], ds_starts=0)
             row["starts_tried"] += by_cb[cb]["starts_tried"]

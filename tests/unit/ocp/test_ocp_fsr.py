@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 from stabmargin.ocp import cli
-from stabmargin.ocp.fsr import continuous_fsr, fsr_tasks, hof_boundary, solve_condition
+from stabmargin.ocp.fsr import (continuous_fsr, fsr_tasks, hof_boundary, plan_starts,
+                                solve_condition)
 from stabmargin.ocp.guesses import resample_to_mesh
 from stabmargin.ocp.model import load_params
 
@@ -33,6 +34,21 @@ def test_study_has_27_nlps(params):
     tasks = fsr_tasks(params.raw)
     assert len(tasks) == 27
     assert {t[0] for t in tasks if t[2] == "lower"} == {"S_left", "S_right"}
+
+
+def test_start_budget_counts_both_structures():
+    """n starts per point in all: the DS-phase structure's share comes out of the same budget."""
+    assert plan_starts(3, neighbour=True, trial=False, ds_available=True) == \
+        (["neighbour", "interp"], 1)
+    assert plan_starts(3, neighbour=False, trial=False, ds_available=False) == \
+        (["interp", "interp_short", "interp_long"], 0)
+    assert plan_starts(1, neighbour=False, trial=False, ds_available=True) == (["interp"], 0)
+    assert plan_starts(4, neighbour=True, trial=True, ds_available=True, ds_starts=2) == \
+        (["trial", "neighbour"], 2)
+    for n in range(1, 7):
+        for nb in (False, True):
+            names, n_ds = plan_starts(n, nb, False, True)
+            assert len(names) + n_ds == n and len(names) >= 1
 
 
 def test_continuous_fsr_leaves_out_failed_points():
