@@ -20,9 +20,29 @@ import casadi as ca
 import numpy as np
 
 from .conditions import Condition, Segment, build_mesh
-from .model import Model, relative_angles, relative_rates
+from .model import Model, relative_angles
 
 NX, NU = 18, 8
+
+
+def _joint_coordinates():
+    """Affine map between the model's states (q, dq, a) and the stored decision variables
+    (p_x, joint angles, pdot_x, joint angular velocities, a): ``x = STATE_FROM_JOINT z + OFFSET``.
+
+    The joint angles and rates are those of ``model.relative_angles``/``relative_rates``, so
+    the ranges of motion and the joint-velocity limit are simple variable bounds: no constraint
+    rows (and no slacks) in the KKT system, 236 fewer rows at N = 29.
+    """
+    chain = np.tril(np.ones((4, 4)))              # absolute angle = sum of the joint angles
+    T = np.eye(NX)
+    T[1:5, 1:5] = chain
+    T[6:10, 6:10] = chain
+    offset = np.zeros(NX)
+    offset[1:5] = [np.pi / 2, 0.0, -np.pi / 2, -np.pi / 2]
+    return T, np.linalg.inv(T), offset
+
+
+STATE_FROM_JOINT, JOINT_FROM_STATE, STATE_OFFSET = _joint_coordinates()
 
 
 @dataclass
@@ -81,20 +101,34 @@ class CollocationOCP:
         self.has_ds = self.mesh[0].mode == "ds"
 
     def unpack(self, w) -> dict:
-        """Split a decision vector into named arrays (column-major, as CasADi reshapes)."""
+        """Split a decision vector into named arrays (column-major, as CasADi reshapes).
+
+        ``X`` comes back as the model's states ``(q, dq, a)`` (absolute angles); the decision
+        vector stores them in joint coordinates (see ``JOINT_FROM_STATE``).
+        """
         out = {}
         for name, (off, (r, c)) in self.blocks.items():
             v = w[off: off + r * c]
-            out[name] = ca.reshape(v, r, c) if isinstance(w, (ca.SX, ca.MX)) else \
-                np.asarray(v, float).reshape((r, c), order="F")
+            if isinstance(w, (ca.SX, ca.MX)):
+                out[name] = ca.reshape(v, r, c)
+                if name == "X":
+                    out[name] = ca.mtimes(STATE_FROM_JOINT, out[name]) + \
+                        ca.repmat(STATE_OFFSET, 1, c)
+            else:
+                out[name] = np.asarray(v, float).reshape((r, c), order="F")
+                if name == "X":
+                    out[name] = STATE_FROM_JOINT @ out[name] + STATE_OFFSET[:, None]
         return out
 
     def pack(self, parts: dict) -> np.ndarray:
+        """Inverse of ``unpack`` (missing blocks are zero)."""
         w = np.zeros(self.nw)
         for name, (off, (r, c)) in self.blocks.items():
             if name in parts:
-                w[off: off + r * c] = np.broadcast_to(np.asarray(parts[name], float),
-                                                      (r, c)).ravel(order="F")
+                v = np.broadcast_to(np.asarray(parts[name], float), (r, c))
+                if name == "X":
+                    v = JOINT_FROM_STATE @ (v - STATE_OFFSET[:, None])
+                w[off: off + r * c] = v.ravel(order="F")
         return w
 
     def node_times(self, tds: float, tf: float) -> np.ndarray:
@@ -216,13 +250,7 @@ class CollocationOCP:
                 elif k == liftoff:
                     clear = 0.0
                 add(o[6] - clear, 0.0, np.inf, "clear")
-        for k in range(1, self.N):  # joint ranges of motion
-            add(relative_angles(X[:5, k]), -np.inf, np.inf, "rom")
-            lbg[-1], ubg[-1] = p.rom_lo.copy(), p.rom_hi.copy()
-        for k in range(self.N):
-            vmax = cfg.get("joint_velocity_max_rad_s")
-            if vmax:  # see config: guards against sub-mesh "flywheel" exploits of the tiny foot
-                add(relative_rates(X[5:10, k]), -vmax, vmax, "vmax")
+        # joint ranges of motion and joint-velocity limits: variable bounds (see _bounds)
         # initial configuration and platform state
         add(X[:5, 0] - par[:5], 0, 0, "q0")
         add(X[5, 0], self.cond.v0_m_s, self.cond.v0_m_s, "v0")
@@ -271,6 +299,15 @@ class CollocationOCP:
             idx = off + np.add.outer(np.arange(c) * r, np.asarray(rows)).ravel()
             lo[idx], hi[idx] = a, b
         setb("X", np.arange(10, 18), 0.0, 1.0)
+        # stored X rows 1-4 are the joint angles, 6-9 the joint rates (_joint_coordinates).
+        # Node 0 is fixed to q_ref, which lies strictly inside the ranges of motion, so these
+        # bounds are inactive there.
+        p = self.model.p
+        for j in range(4):
+            setb("X", [1 + j], p.rom_lo[j], p.rom_hi[j])
+        vmax = self.cfg.get("joint_velocity_max_rad_s")
+        if vmax:  # see config: guards against sub-mesh "flywheel" exploits of the tiny foot
+            setb("X", np.arange(6, 10), -vmax, vmax)
         setb("U", np.arange(8), 0.0, 1.0)
         tlo, thi = self.cfg["tf_bounds_s"]
         setb("tf", [0], tlo, thi)

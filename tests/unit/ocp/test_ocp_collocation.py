@@ -70,3 +70,20 @@ def test_failure_is_reported_not_used(solved):
     ocp = CollocationOCP(m, make_condition("S", cfg), cfg["ocp"])
     sol = ocp.solve(G.interpolation_guess(ocp, q_ref), q_ref, 1.0, "interp")
     assert not sol.success and sol.status == "Maximum_Iterations_Exceeded"
+
+
+def test_joint_coordinates_round_trip_and_bound_the_ranges_of_motion(solved):
+    """Stored X rows are the model's joint angles/rates; the solution respects ROM and vmax."""
+    from stabmargin.ocp.model import relative_angles, relative_rates
+    m, ocp, _, sol = solved
+    V = ocp.unpack(sol.w)
+    assert np.abs(ocp.pack(V) - sol.w).max() < 1e-12
+    off, (r, c) = ocp.blocks["X"]
+    Z = sol.w[off: off + r * c].reshape((r, c), order="F")
+    theta = np.hstack([np.asarray(relative_angles(x)) for x in V["X"][:5].T])
+    rates = np.hstack([np.asarray(relative_rates(x)) for x in V["X"][5:10].T])
+    assert np.abs(Z[1:5] - theta).max() < 1e-12 and np.abs(Z[6:10] - rates).max() < 1e-12
+    tol = 1e-7  # IPOPT's bound_relax_factor
+    assert (theta >= m.p.rom_lo[:, None] - tol).all() and (theta <= m.p.rom_hi[:, None] + tol).all()
+    vmax = ocp.cfg["joint_velocity_max_rad_s"]
+    assert np.abs(rates).max() <= vmax + tol
