@@ -19,5 +19,11 @@ stability:
   leg_factor_ap: 1.24
   leg_factor_ml: 1.34
   window_s: 2.0
+fsr:
+  # The thesis' first initial guess of every FSR point: a counterbalance (fBoS) trial of the data,
+  # in the six-body model's coordinates, resampled to each mesh (with seed 2018, P01
+  # counterbalances in left_large_1). For other data name one of its large leftward trials, or
+  # null to keep the FSR independent of the data.
+  trial_guess: {participant: P01, trial: left_large_1}
 results_dir: results
 reports_dir: reports

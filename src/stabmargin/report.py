@@ -115,6 +115,12 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
             f"S {f['cbar_S']}, S′/S″ {f['cbar_single']}, perturbations {f['cbar_perturbation']}; peak hip "
             f"torque {hip['positive']:g} (abduction) / {hip['negative']:g} (adduction) N·m/kg. A point "
             "that failed is reported as failed and left out of the continuous FSR.")
+        guess = cfg.get("fsr", {}).get("trial_guess")
+        if guess:
+            paras[-1] += (f" As in the thesis, the first start of every point was a counterbalance "
+                          f"trial ({guess['participant']}, {guess['trial']}: frontal-plane posture "
+                          f"over {guess.get('duration_s', 1.0):g} s from the perturbation onset) "
+                          "resampled to the mesh.")
     return paras
 
 

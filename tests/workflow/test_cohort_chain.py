@@ -78,3 +78,30 @@ def test_strategy_from_kinematics_agrees_with_the_truth(cohort, processed):
     agree = np.mean([a == b for a, b in decisions])
     print(f"\nstrategy agreement {100 * agree:.0f}% over {len(decisions)} large-left trials: {decisions}")
     assert len(decisions) == 4 * N_PARTICIPANTS and agree >= 0.95
+
+
+def test_counterbalance_trial_is_a_start_that_converges(root, cohort, tmp_path):
+    """As in the thesis: a counterbalance trial, in model coordinates and resampled to the mesh,
+    is an initial guess; from it alone the S'' c̄ = 1 upper point converges."""
+    truth = pd.read_csv(cohort / "truth" / "trials_truth.tsv", sep="\t")
+    fbos = truth[truth["strategy"].str.lower() == "fbos"].iloc[0]
+    cfg = tmp_path / "study.yaml"
+    cfg.write_text(f"dataset: {{participants: {cohort / 'participants.tsv'}, "
+                   f"trials: {cohort / 'trials.tsv'}, root: {cohort}}}\n"
+                   f"markerset: {root / 'config/markersets/thesis.yaml'}\n"
+                   f"segment_model: {root / 'config/segment_models/winter_variants.yaml'}\n")
+    guess = tmp_path / "guess.csv"
+    run = [sys.executable, "-m", "stabmargin", "fsr"]
+    subprocess.run(run + ["trial-guess", "--study-config", str(cfg), "--participant",
+                          fbos["participant"], "--trial", fbos["trial"], "--out", str(guess)],
+                   check=True, cwd=root)
+    q = pd.read_csv(guess)
+    assert len(q) == 101 and q["time_s"].iloc[-1] == pytest.approx(1.0)
+    assert 0.2 < q["p_x_m"].iloc[-1] < 0.3      # the 0.26 m leftward platform displacement
+    out = tmp_path / "points.csv"
+    subprocess.run(run + ["solve", "--condition", "S_right", "--cbar", "1.0", "--bound", "upper",
+                          "--starts", "1", "--trial-guess", str(guess), "--out", str(out)],
+                   check=True, cwd=root)
+    row = pd.read_csv(out).iloc[0]
+    assert row["success"] and row["winning_start"] == "trial"
+    assert row["boundary_m"] < row["hof_boundary_m"]  # outside Hof's, as in the thesis

@@ -20,6 +20,7 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     out = snakemake(workdir, "-n", "--configfile", "config/config.yaml").stdout
     assert "process_participant" in out and "simulate_cohort" in out
     assert re.search(r"^process_participant\s+10$", out, re.M), out
+    assert re.search(r"^fsr_trial_guess\s+1$", out, re.M), out  # the thesis' trial guess
 
 
 def test_plugin_gait_example_end_to_end(pig_run):

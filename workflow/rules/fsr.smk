@@ -3,6 +3,10 @@
 FSR_CONDITIONS = ["S", "S_left", "S_right", "Pmid", "Ppeak"]
 
 
+# Optional counterbalance trial as the first initial guess of every point (as in the thesis).
+TRIAL_GUESS = config["fsr"].get("trial_guess")
+
+
 wildcard_constraints:
     condition="|".join(FSR_CONDITIONS),
 
@@ -26,9 +30,32 @@ rule fsr_model:
         "../scripts/write_ocp_model.py"
 
 
+if TRIAL_GUESS:
+
+    rule fsr_trial_guess:
+        input:
+            sheets(),
+            cfg=rules.resolved_config.output[0],
+        output:
+            f"{RESULTS}/fsr/trial_guess.csv",
+        conda:
+            "../envs/stabmargin.yaml"
+        log:
+            f"{LOGS}/fsr/trial_guess.log",
+        params:
+            participant=TRIAL_GUESS["participant"],
+            trial=TRIAL_GUESS["trial"],
+            duration_s=TRIAL_GUESS.get("duration_s", 1.0),
+        shell:
+            "python -m stabmargin fsr trial-guess --study-config {input.cfg} "
+            "--participant {params.participant} --trial {params.trial} "
+            "--duration-s {params.duration_s} --out {output} > {log} 2>&1"
+
+
 rule fsr_solve:
     input:
         model=rules.fsr_model.output[0],
+        trial_guess=[f"{RESULTS}/fsr/trial_guess.csv"] if TRIAL_GUESS else [],
     output:
         batch=f"{RESULTS}/fsr/batches/{{condition}}.csv",
         solutions=directory(f"{RESULTS}/fsr/solutions/{{condition}}"),
@@ -42,9 +69,12 @@ rule fsr_solve:
         runtime=60,
     # Exit status 3 means some points failed: they are recorded as failed in the CSV (and left out
     # of the spline by fsr_combine), which is a result, not a crash.
+    params:
+        trial=lambda wc, input: f"--trial-guess {input.trial_guess}" if TRIAL_GUESS else "",
     shell:
         "python -m stabmargin fsr solve --config {input.model} --condition {wildcards.condition} "
-        "--out {output.batch} --solutions-dir {output.solutions} > {log} 2>&1 || [ $? -eq 3 ]"
+        "{params.trial} --out {output.batch} --solutions-dir {output.solutions} > {log} 2>&1 "
+        "|| [ $? -eq 3 ]"
 
 
 rule fsr_combine:

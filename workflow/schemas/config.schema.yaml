@@ -134,5 +134,15 @@ properties:
         description: "Parameters of the model file to change for this run, by dotted path, e.g. {fsr.starts_per_point: 1, fsr.cbar_S: [0.75, 1.0], joints.hip.peak_torque_Nm_per_kg.positive: 1.8}; the run's resolved file is results/fsr/ocp_model.resolved.yaml."
         type: object
         default: {}
+      trial_guess:
+        description: "A counterbalance (fBoS) trial tried as the first initial guess of every FSR point, as the thesis did: {participant: P01, trial: left_large_1, duration_s: 1.0}; its frontal-plane posture from the perturbation onset over duration_s (default 1 s) is written to results/fsr/trial_guess.csv and resampled to each mesh. null: no trial (the FSR then does not depend on the data)."
+        type: [object, "null"]
+        default: null
+        required: [participant, trial]
+        additionalProperties: false
+        properties:
+          participant: {description: Participant id in the participants sheet., type: string}
+          trial: {description: Trial name in the trials sheet (a large leftward perturbation)., type: string}
+          duration_s: {description: Window length from the perturbation onset (s)., type: number, exclusiveMinimum: 0}
   results_dir: {description: Folder of derived files (git-ignored)., type: string, default: results}
   reports_dir: {description: Folder of the HTML reports and recordings., type: string, default: reports}

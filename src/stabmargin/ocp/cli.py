@@ -39,6 +39,17 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     s.add_argument("--out", required=True)
     s.add_argument("--solutions-dir", default=None,
                    help="also store each converged solution (t, X, U) as .npz here, for recordings")
+    trial_help = ("CSV of a counterbalance trial in model coordinates (from `fsr trial-guess`), "
+                  "resampled to the mesh and tried as the first start of every point")
+    s.add_argument("--trial-guess", default=None, help=trial_help)
+    g = sub.add_parser("trial-guess", parents=[common], help="a counterbalance trial in the model's coordinates "
+                       "(frontal-plane joint angles, platform displacement) for --trial-guess")
+    g.add_argument("--study-config", required=True, help="the workflow's config.yaml")
+    g.add_argument("--participant", required=True)
+    g.add_argument("--trial", required=True, help="trial name in the trials sheet")
+    g.add_argument("--duration-s", type=float, default=1.0,
+                   help="length of the window from the perturbation onset (default 1.0 s)")
+    g.add_argument("--out", required=True)
     c = sub.add_parser("combine", parents=[common], help="batch CSVs -> fsr_points + continuous")
     c.add_argument("inputs", nargs="+")
     c.add_argument("--out-dir", required=True)
@@ -52,8 +63,16 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     r.add_argument("--workers", type=int, default=None)
     r.add_argument("--starts", type=int, default=None)
     r.add_argument("--conditions", default=None)
+    r.add_argument("--trial-guess", default=None, help=trial_help)
     ap.set_defaults(func=run)
     return ap
+
+
+def _trial(path):
+    if path is None:
+        return None
+    from .trial_guess import read_trial_coordinates
+    return read_trial_coordinates(path)
 
 
 def _cfg(args):
@@ -114,6 +133,13 @@ def run(args) -> int:
     from .fsr import CONDITIONS, fsr_tasks, run_fsr, solve_condition
     cfg = _cfg(args)
     cmd = args.fsr_command
+    if cmd == "trial-guess":
+        from .trial_study import trial_coordinates
+        from .trial_guess import write_trial_coordinates
+        t, q = trial_coordinates(args.study_config, args.participant, args.trial, args.duration_s)
+        write_trial_coordinates(t, q, args.out)
+        print(f"fsr trial-guess: {len(t)} samples over {t[-1]:.2f} s -> {args.out}")
+        return 0
     if cmd == "tasks":
         conds = args.conditions.split(",") if args.conditions else CONDITIONS
         for c, cb, b in fsr_tasks(cfg, conds):
@@ -122,7 +148,8 @@ def run(args) -> int:
     if cmd == "solve":
         cbars = [float(x) for x in args.cbar.split(",")] if args.cbar else None
         bounds = [args.bound] if args.bound else None
-        rows = solve_condition(args.condition, cfg, cbars, bounds, args.starts)
+        rows = solve_condition(args.condition, cfg, cbars, bounds, args.starts,
+                               _trial(args.trial_guess))
         if args.solutions_dir:
             save_solutions(rows, Path(args.solutions_dir))
         df = write_rows(rows, args.out)
@@ -148,7 +175,8 @@ def run(args) -> int:
         return 0
     if cmd == "run":
         conds = args.conditions.split(",") if args.conditions else CONDITIONS
-        rows = run_fsr(cfg, conds, args.workers, n_starts=args.starts)
+        rows = run_fsr(cfg, conds, args.workers, n_starts=args.starts,
+                       trial=_trial(args.trial_guess))
         out = Path(args.out_dir)
         batch = out / "batches" / "all.csv"
         write_rows(rows, batch)

@@ -50,8 +50,9 @@ def hof_boundary(cbar, l_b_m: float, bound: str = "upper"):
 
 
 def _guess(ocp, name, q_ref, prev, trial):
-    if name == "trial":
-        return trial
+    if name == "trial":  # (t_s, q) of a counterbalance trial in model coordinates
+        from .trial_guess import trial_guess
+        return trial_guess(ocp, trial[0], trial[1], q_ref)
     tf = GUESS_TF_S.get(name.rpartition("_")[2], 1.0)
     if name.startswith("interp"):
         return G.interpolation_guess(ocp, q_ref, tf=tf)
@@ -87,7 +88,8 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     """Multistart solve of one point; keep the best converged start.
 
     ``ocps``: {"liftoff_t0": OCP, "ds_phase": OCP or None}. ``prev``: (ocp, w) of the nearest
-    solved neighbour. ``n_starts`` counts every solve of the point, both structures: the last
+    solved neighbour. ``trial``: (t_s, q) of a counterbalance trial in model coordinates
+    (``trial_guess.model_coordinates``) or None. ``n_starts`` counts every solve of the point, both structures: the last
     ``ds_starts`` of them (never all of them) go to the double-support-phase structure,
     warm-started from the best solution so far; the others are starts of the lift-off-at-t0
     structure in START_ORDER (the trial first when there is one, then the neighbour).
@@ -147,11 +149,13 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     return row, ((best.ocp, best.w) if best.success else None)
 
 
-def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None) -> list[dict]:
+def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None,
+                    trial=None) -> list[dict]:
     """Solve the points of one condition (NLPs built once; warm starts from the nearest solved
     neighbour, sweeping outwards from the grid point closest to the seed cbar).
 
-    ``cfg`` is the parsed YAML (``load_params().raw``); ``cbars``/``bounds`` select a batch.
+    ``cfg`` is the parsed YAML (``load_params().raw``); ``cbars``/``bounds`` select a batch;
+    ``trial``: (t_s, q) of a counterbalance trial, tried first at every point (or None).
     """
     model = Model(params_from_dict(cfg))
     cond = make_condition(name, cfg)
@@ -173,7 +177,8 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
         todo = sorted((t for t in tasks if t[2] == bound), key=lambda t: (abs(t[1] - seed), t[1]))
         for _, cb, b in todo:
             near = min(solved, key=lambda c: abs(c - cb)) if solved else None
-            row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), ds_starts=ds_starts)
+            row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), trial=trial,
+                                   ds_starts=ds_starts)
             by_cb[cb], first_near[cb] = row, near
             if sol is not None:
                 solved[cb], row["neighbour_cbar"] = sol, near
@@ -203,16 +208,15 @@ def _defined_lower(p, cbar, name):
 
 
 def _worker(args):
-    name, cfg, cbars, bounds, n_starts = args
-    return solve_condition(name, cfg, cbars, bounds, n_starts)
+    return solve_condition(*args)
 
 
 def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=None,
-            bounds=None, n_starts=None) -> list[dict]:
+            bounds=None, n_starts=None, trial=None) -> list[dict]:
     """All conditions, one process per condition (``workers`` at a time)."""
     workers = workers or cfg["fsr"].get("workers", 1)
     order = sorted(conditions, key=lambda c: -len(fsr_tasks(cfg, [c])))
-    jobs = [(c, cfg, cbars, bounds, n_starts) for c in order]
+    jobs = [(c, cfg, cbars, bounds, n_starts, trial) for c in order]
     if workers <= 1:
         out = [_worker(j) for j in jobs]
     else:

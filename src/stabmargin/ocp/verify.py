@@ -4,6 +4,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+# Explicit 8th order: the activation time constants (15 ms) make the ODE only mildly stiff, and
+# an implicit method's finite-difference Jacobians cost far more at these tolerances.
+IVP_METHOD = "DOP853"
+
 from .collocation import CollocationOCP
 from .model import Dynamics
 
@@ -57,7 +61,7 @@ def resimulate(ocp: CollocationOCP, w: np.ndarray, rtol: float = 1e-9) -> dict:
     for mode, a, b in phases:
         te = np.unique(t[(t >= a) & (t <= b)])
         r = solve_ivp(lambda tt, xx: dyn.xdot(tt, xx, u_of(tt), mode, ocp.cond.acceleration),
-                      (a, b), x, method="Radau", t_eval=te, rtol=rtol, atol=rtol)
+                      (a, b), x, method=IVP_METHOD, t_eval=te, rtol=rtol, atol=rtol)
         ok &= r.success and r.y.shape[1] == len(te)
         for tt, xx in zip(r.t, r.y.T):
             sim[round(tt, 12)] = xx
@@ -90,7 +94,7 @@ def local_resimulation_error(ocp: CollocationOCP, w: np.ndarray, rtol: float = 1
             uk, uk1, tk, h = U[:, k], U[:, k + 1], t[k], t[k + 1] - t[k]
             r = solve_ivp(lambda tt, xx: dyn.xdot(tt, xx, uk + (uk1 - uk) * (tt - tk) / h,
                                                   s.mode, lambda _t, a=s.acc: a),
-                          (t[k], t[k + 1]), X[:, k], method="Radau", rtol=rtol, atol=rtol)
+                          (t[k], t[k + 1]), X[:, k], method=IVP_METHOD, rtol=rtol, atol=rtol)
             worst = max(worst, float(np.linalg.norm(com(r.y[:, -1]) - com(X[:, k + 1]))))
         k0 += s.n
     return worst
