@@ -49,7 +49,7 @@ def hof_boundary(cbar, l_b_m: float, bound: str = "upper"):
     return -cbar * l_b_m if bound == "upper" else (1.0 - cbar) * l_b_m
 
 
-def _guess(ocp, name, q_ref, prev, trial):
+def _guess(ocp, name, q_ref, trial):
     if name == "trial":  # (t_s, q) of a counterbalance trial in model coordinates
         from .trial_guess import trial_guess
         return trial_guess(ocp, trial[0], trial[1], q_ref)
@@ -89,10 +89,11 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
 
     ``ocps``: {"liftoff_t0": OCP, "ds_phase": OCP or None}. ``prev``: (ocp, w) of the nearest
     solved neighbour. ``trial``: (t_s, q) of a counterbalance trial in model coordinates
-    (``trial_guess.model_coordinates``) or None. ``n_starts`` counts every solve of the point, both structures: the last
-    ``ds_starts`` of them (never all of them) go to the double-support-phase structure,
-    warm-started from the best solution so far; the others are starts of the lift-off-at-t0
-    structure in START_ORDER (the trial first when there is one, then the neighbour).
+    (``trial_guess.model_coordinates``) or None. ``n_starts`` counts every solve of the point,
+    both structures: the last ``ds_starts`` of them (never all) go to the double-support-phase
+    structure, warm-started from the best solution so far; the others are starts of the
+    lift-off-at-t0 structure in START_ORDER (the trial first when there is one, then the
+    neighbour).
     """
     main = ocps["liftoff_t0"]
     p = main.model.p
@@ -115,7 +116,7 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
             w0 = G.transfer_guess(prev[0], prev[1], main)
             w0 = G.neighbour_guess(main, w0, q_ref)
         else:
-            w0 = _guess(main, name, q_ref, None, trial)
+            w0 = _guess(main, name, q_ref, trial)
         sols.append(_run_start(main, name, q_ref, beta, w0))
     for k in range(n_ds):
         good = [s for s in sols if s.success]

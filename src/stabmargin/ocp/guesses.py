@@ -153,18 +153,25 @@ def guess_from_states(ocp: CollocationOCP, t, X, U, tds, tf) -> np.ndarray:
     return ocp.pack(parts)
 
 
-def interpolation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, act=0.1) -> np.ndarray:
-    """Linear path in joint space from ``q_ref`` to the single-stance terminal posture."""
-    t = ocp.node_times(tds if ocp.has_ds else 0.0, tf)
-    s = 0.5 - 0.5 * np.cos(np.pi * t / tf)        # smooth start and stop
-    qT, aT = terminal_posture(ocp.model, with_activation=True)
-    Q = q_ref[:, None] + (qT - q_ref)[:, None] * s[None]
+def posture_path_guess(ocp: CollocationOCP, t, Q, A, tds, tf) -> np.ndarray:
+    """Decision vector from a posture path ``Q`` (5 x N) and activations ``A`` (8 x N) at the
+    mesh times ``t``: the platform row follows the condition, velocities by differentiation."""
+    Q = np.array(Q, float)
     Q[0] = [ocp.cond.platform_state(ti)[0] for ti in t]
     dQ = np.gradient(Q, t, axis=1)
     dQ[0] = [ocp.cond.platform_state(ti)[1] for ti in t]
+    return guess_from_states(ocp, t, np.vstack([Q, dQ, A]), A, tds, tf)
+
+
+def interpolation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, act=0.1) -> np.ndarray:
+    """Linear path in joint space from ``q_ref`` to the single-stance terminal posture."""
+    tds = tds if ocp.has_ds else 0.0
+    t = ocp.node_times(tds, tf)
+    s = 0.5 - 0.5 * np.cos(np.pi * t / tf)        # smooth start and stop
+    qT, aT = terminal_posture(ocp.model, with_activation=True)
+    Q = q_ref[:, None] + (qT - q_ref)[:, None] * s[None]
     A = act + (aT - act)[:, None] * s[None]
-    X = np.vstack([Q, dQ, A])
-    return guess_from_states(ocp, t, X, A, tds, tf)
+    return posture_path_guess(ocp, t, Q, A, tds, tf)
 
 
 def simulation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, kp=300.0, kd=40.0,

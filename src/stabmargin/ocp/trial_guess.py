@@ -4,7 +4,7 @@ posture mapped onto the six-body model's coordinates and resampled to the colloc
 Model coordinates (``model.UPRIGHT`` = standing upright): ``q = (p_x, phi1, phi2, phi3, phi4)``
 with ``x`` leftward and angles measured from ``+x`` towards up: ``phi1`` right ankle -> right hip,
 ``phi2`` right hip -> left hip, ``phi3`` left hip -> left ankle, ``phi4`` left ankle -> sole (at
-right angles to the left ankle's lateral-medial line). ``p_x`` is the platform's lateral
+right angles to the line from the left medial malleolus to the left ankle joint centre). ``p_x`` is the platform's lateral
 displacement from the window's first frame.
 """
 from __future__ import annotations
@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from .collocation import CollocationOCP
-from .guesses import guess_from_states, resample_to_mesh
+from .guesses import posture_path_guess, resample_to_mesh
 
 COLUMNS = ["time_s", "p_x_m", "phi1_rad", "phi2_rad", "phi3_rad", "phi4_rad"]
 
@@ -25,14 +25,15 @@ def _angle(a: np.ndarray, b: np.ndarray, left: np.ndarray, up: np.ndarray) -> np
     return np.arctan2(d @ up, d @ left)
 
 
-def model_coordinates(hip_right, hip_left, ankle_right, ankle_left, ankle_left_lateral,
-                      ankle_left_medial, platform, vertical_axis: int = 2) -> np.ndarray:
+def model_coordinates(hip_right, hip_left, ankle_right, ankle_left, ankle_left_medial, platform,
+                      vertical_axis: int = 2) -> np.ndarray:
     """Frontal-plane model coordinates of a trial, (n, 5).
 
     Parameters
     ----------
     hip_right, hip_left, ankle_right, ankle_left : (n, 3) joint centres, m.
-    ankle_left_lateral, ankle_left_medial : (n, 3) the left ankle's malleolus landmarks, m.
+    ankle_left_medial : (n, 3) the left medial malleolus, m (the foot's lateral-medial line runs
+        from it through the ankle joint centre).
     platform : (n, 3) platform position, m.
     vertical_axis : index of the lab's vertical axis.
 
@@ -49,7 +50,7 @@ def model_coordinates(hip_right, hip_left, ankle_right, ankle_left, ankle_left_l
     phi1 = _angle(ankle_right, hip_right, left, up)
     phi2 = _angle(hip_right, hip_left, left, up)
     phi3 = _angle(hip_left, ankle_left, left, up)
-    phi4 = _angle(ankle_left_medial, ankle_left_lateral, left, up) - np.pi / 2
+    phi4 = _angle(ankle_left_medial, ankle_left, left, up) - np.pi / 2
     p_x = (np.asarray(platform) - np.asarray(platform)[0]) @ left
     q = np.column_stack([p_x, phi1, phi2, phi3, phi4])
     q[:, 1:] = np.unwrap(q[:, 1:], axis=0)
@@ -76,15 +77,11 @@ def read_trial_coordinates(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def trial_guess(ocp: CollocationOCP, t_s: np.ndarray, q: np.ndarray, q_ref: np.ndarray,
-                tf: float = 1.0, act: float = 0.1) -> np.ndarray:
+                tf: float = 1.0, tds: float = 0.02, act: float = 0.1) -> np.ndarray:
     """Decision vector: the trial's posture resampled to the mesh over [0, tf], shifted so it
     starts at ``q_ref`` (the shift fades out linearly), platform from the condition."""
-    tds = 0.02 if ocp.has_ds else 0.0
+    tds = tds if ocp.has_ds else 0.0
     t = ocp.node_times(tds, tf)
     Q = resample_to_mesh(np.asarray(t_s, float), np.asarray(q, float), t).T
     Q += (np.asarray(q_ref) - Q[:, 0])[:, None] * np.linspace(1.0, 0.0, len(t))[None]
-    Q[0] = [ocp.cond.platform_state(ti)[0] for ti in t]
-    dQ = np.gradient(Q, t, axis=1)
-    dQ[0] = [ocp.cond.platform_state(ti)[1] for ti in t]
-    A = np.full((8, len(t)), act)
-    return guess_from_states(ocp, t, np.vstack([Q, dQ, A]), A, tds, tf)
+    return posture_path_guess(ocp, t, Q, np.full((8, len(t)), act), tds, tf)

@@ -31,7 +31,9 @@ def trial_coordinates(study_config: str, participant: str, trial: str,
     if trial not in set(mine["trial"]):
         raise ValueError(f"trial '{trial}' of participant '{participant}' is not in "
                          f"{cfg['dataset']['trials']}")
-    part = prepare_participant(cfg, row.iloc[0], mine)
+    # only this trial, plus the static trial the cluster calibration needs
+    part = prepare_participant(cfg, row.iloc[0],
+                               mine[(mine["trial"] == trial) | (mine["condition"] == "static")])
     kin = part.kins[trial]
     lm = {}
     for name in LANDMARKS + ("ankle_medial_left",):
@@ -40,9 +42,6 @@ def trial_coordinates(study_config: str, participant: str, trial: str,
         except KeyError as exc:
             raise ValueError(f"{kin.data.source}: landmark '{name}' is not available in the marker "
                              f"set '{part.setup.markerset.name}' ({exc})") from None
-    lateral_marker = "LANK"
-    if not kin.data.has(lateral_marker):
-        raise ValueError(f"{kin.data.source}: marker {lateral_marker} (left lateral malleolus) missing")
     axis, _ = st.DIRECTION_AXIS["left"]
     settings = part.setup.settings
     onset = st.detect_onset(kin.platform_velocity_m_s[:, axis], settings.onset_threshold_m_s,
@@ -55,7 +54,6 @@ def trial_coordinates(study_config: str, participant: str, trial: str,
     window = slice(onset, stop)
     q = model_coordinates(lm["hip_right"][window], lm["hip_left"][window],
                           lm["ankle_right"][window], lm["ankle_left"][window],
-                          kin.data.marker(lateral_marker)[window],
                           lm["ankle_medial_left"][window], kin.platform_m[window])
     if not np.isfinite(q).all():
         bad = np.flatnonzero(~np.isfinite(q).all(axis=1))

@@ -4,12 +4,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .collocation import CollocationOCP
+from .model import Dynamics
+
 # Explicit 8th order: the activation time constants (15 ms) make the ODE only mildly stiff, and
 # an implicit method's finite-difference Jacobians cost far more at these tolerances.
 IVP_METHOD = "DOP853"
-
-from .collocation import CollocationOCP
-from .model import Dynamics
 
 
 def explicit_defects(ocp: CollocationOCP, w: np.ndarray) -> float:

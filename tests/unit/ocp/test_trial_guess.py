@@ -16,8 +16,7 @@ def skeleton(n=5, lean_rad=0.0, left_sign=1.0, platform_shift_m=0.0):
     ankle (positive = towards the left, i.e. counter-clockwise seen from behind with x left)."""
     leg, pelvis, ankle_half = 0.88, 0.34, 0.035
     pts = {"ankle_right": (0.0, 0.0), "hip_right": (0.0, leg), "hip_left": (pelvis, leg),
-           "ankle_left": (pelvis, 0.0), "lat": (pelvis + ankle_half, 0.0),
-           "med": (pelvis - ankle_half, 0.0)}
+           "ankle_left": (pelvis, 0.0), "med": (pelvis - ankle_half, 0.0)}
     c, s = np.cos(lean_rad), np.sin(lean_rad)
     out = {}
     for k, (x, z) in pts.items():
@@ -30,7 +29,7 @@ def skeleton(n=5, lean_rad=0.0, left_sign=1.0, platform_shift_m=0.0):
 
 def coords(sk):
     return model_coordinates(sk["hip_right"], sk["hip_left"], sk["ankle_right"], sk["ankle_left"],
-                             sk["lat"], sk["med"], sk["platform"])
+                             sk["med"], sk["platform"])
 
 
 @pytest.mark.parametrize("left_sign", [1.0, -1.0])
