@@ -8,6 +8,7 @@ with status ``defined``).
 """
 from __future__ import annotations
 
+import json
 import multiprocessing as mp
 import sys
 import time
@@ -150,20 +151,28 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     return row, ((best.ocp, best.w) if best.success else None)
 
 
+def build_condition(name: str, cfg: dict) -> dict:
+    """The NLP structures of one condition: ``{"liftoff_t0": OCP[, "ds_phase": OCP]}``."""
+    model = Model(params_from_dict(cfg))
+    cond = make_condition(name, cfg)
+    ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"])}
+    if cond.initial_contact == "ds" and cfg["ocp"].get("ds_phase_starts", 1):
+        ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True)
+    return ocps
+
+
 def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None,
-                    trial=None) -> list[dict]:
+                    trial=None, ocps: dict | None = None) -> list[dict]:
     """Solve the points of one condition (NLPs built once; warm starts from the nearest solved
     neighbour, sweeping outwards from the grid point closest to the seed cbar).
 
     ``cfg`` is the parsed YAML (``load_params().raw``); ``cbars``/``bounds`` select a batch;
-    ``trial``: (t_s, q) of a counterbalance trial, tried first at every point (or None).
+    ``trial``: (t_s, q) of a counterbalance trial, tried first at every point (or None);
+    ``ocps``: the condition's NLPs from ``build_condition`` (built here if None).
     """
-    model = Model(params_from_dict(cfg))
-    cond = make_condition(name, cfg)
-    ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"])}
-    ds_starts = cfg["ocp"].get("ds_phase_starts", 1) if cond.initial_contact == "ds" else 0
-    if ds_starts:
-        ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True)
+    ocps = ocps or build_condition(name, cfg)
+    model, cond = ocps["liftoff_t0"].model, ocps["liftoff_t0"].cond
+    ds_starts = cfg["ocp"].get("ds_phase_starts", 1) if "ds_phase" in ocps else 0
     n_starts = n_starts or cfg["fsr"]["starts_per_point"]
     tasks = [t for t in fsr_tasks(cfg, [name])
              if (cbars is None or any(abs(t[1] - c) < 1e-9 for c in cbars))
@@ -208,22 +217,53 @@ def _defined_lower(p, cbar, name):
                 success=True, starts_tried=0, starts_converged=0, wall_time_s=0.0)
 
 
+def fsr_chains(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, list | None]]:
+    """Independent warm-start sweeps: (condition, bounds), most expensive first.
+
+    The upper and lower boundaries of S', S'' never share a warm start, so they are separate
+    chains (bounds ``None`` = the condition's only bound, incl. S's defined lower rows). Order:
+    conditions starting in double support (two NLP structures per point) first, then by number
+    of points -- longest-first keeps the workers busy until the end.
+    """
+    chains = []
+    for c in conditions:
+        bounds = sorted({t[2] for t in fsr_tasks(cfg, [c])}, reverse=True)
+        n = len(fsr_tasks(cfg, [c])) // max(len(bounds), 1)
+        ds = make_condition(c, cfg).initial_contact == "ds"
+        for b in (bounds if len(bounds) > 1 else [None]):
+            chains.append(((ds, n), (c, None if b is None else [b])))
+    return [ch for _, ch in sorted(chains, key=lambda x: x[0], reverse=True)]
+
+
+_BUILT: dict = {}  # a worker process's NLPs, reused by its next chain of the same condition
+
+
 def _worker(args):
-    return solve_condition(*args)
+    name, cfg, cbars, bounds, n_starts, trial = args
+    key = (name, json.dumps(cfg, sort_keys=True, default=str))
+    if key not in _BUILT:
+        _BUILT.clear()
+        _BUILT[key] = build_condition(name, cfg)
+    return solve_condition(name, cfg, cbars, bounds, n_starts, trial, ocps=_BUILT[key])
 
 
 def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=None,
             bounds=None, n_starts=None, trial=None) -> list[dict]:
-    """All conditions, one process per condition (``workers`` at a time)."""
+    """All conditions; each chain of warm-started points (``fsr_chains``) is one job for
+    ``workers`` processes, taken longest-first as workers become free."""
     workers = workers or cfg["fsr"].get("workers", 1)
-    order = sorted(conditions, key=lambda c: -len(fsr_tasks(cfg, [c])))
-    jobs = [(c, cfg, cbars, bounds, n_starts, trial) for c in order]
+    jobs = [(c, cfg, cbars, b if bounds is None else
+             (sorted(set(bounds) & set(b)) if b else bounds), n_starts, trial)
+            for c, b in fsr_chains(cfg, conditions)]
+    jobs = [j for j in jobs if j[3] is None or j[3]]
     if workers <= 1:
         out = [_worker(j) for j in jobs]
     else:
-        with mp.get_context("fork").Pool(workers) as pool:
-            out = pool.map(_worker, jobs, chunksize=1)
-    return [r for rows in out for r in rows]
+        with mp.get_context("fork").Pool(min(workers, len(jobs))) as pool:
+            out = list(pool.imap_unordered(_worker, jobs, chunksize=1))
+    rows = [r for rows in out for r in rows]
+    order = {c: i for i, c in enumerate(conditions)}
+    return sorted(rows, key=lambda r: (order[r["condition"]], r["bound"], r["cbar"]))
 
 
 def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,

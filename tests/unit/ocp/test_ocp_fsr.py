@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 
 from stabmargin.ocp import cli
-from stabmargin.ocp.fsr import (continuous_fsr, fsr_tasks, hof_boundary, plan_starts,
-                                solve_condition)
+from stabmargin.ocp.fsr import (continuous_fsr, fsr_chains, fsr_tasks, hof_boundary,
+                                plan_starts, run_fsr, solve_condition)
 from stabmargin.ocp.guesses import resample_to_mesh
 from stabmargin.ocp.model import load_params
 
@@ -34,6 +34,29 @@ def test_study_has_27_nlps(params):
     tasks = fsr_tasks(params.raw)
     assert len(tasks) == 27
     assert {t[0] for t in tasks if t[2] == "lower"} == {"S_left", "S_right"}
+
+
+def test_chains_cover_every_nlp_once_longest_first(params):
+    """Independent warm-start sweeps: every NLP in exactly one chain; the three conditions that
+    start in double support (two NLP structures per point) are scheduled first."""
+    chains = fsr_chains(params.raw)
+    covered = [t for c, b in chains for t in fsr_tasks(params.raw, [c]) if b is None or t[2] in b]
+    assert sorted(covered) == sorted(fsr_tasks(params.raw))
+    assert [c for c, _ in chains[:3]] == ["S", "Pmid", "Ppeak"]
+    assert ("S_left", ["upper"]) in chains and ("S_left", ["lower"]) in chains
+
+
+def test_parallel_run_equals_serial_run(params):
+    """The pool returns the rows of the serial run, in the same order (max_iter 3: only the
+    bookkeeping is under test, every point may fail)."""
+    cfg = load_params().raw
+    cfg["ocp"]["ipopt"]["max_iter"] = 3
+    kw = dict(conditions=("S_right",), cbars=[1.0], n_starts=1)
+    serial, pooled = run_fsr(cfg, workers=1, **kw), run_fsr(cfg, workers=2, **kw)
+    keys = ["condition", "cbar", "bound", "status", "iterations", "objective"]
+    assert [[r[k] for k in keys] for r in serial] == [[r[k] for k in keys] for r in pooled]
+    assert [(r["condition"], r["bound"]) for r in serial] == \
+        [("S_right", "lower"), ("S_right", "upper")]
 
 
 def test_start_budget_counts_both_structures():
