@@ -21,6 +21,8 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     assert "process_participant" in out and "simulate_cohort" in out
     assert re.search(r"^process_participant\s+10$", out, re.M), out
     assert re.search(r"^fsr_trial_guess\s+1$", out, re.M), out  # the thesis' trial guess
+    # one job per warm-start chain: S, Pmid, Ppeak and both boundaries of S' and S''
+    assert re.search(r"^fsr_solve\s+7$", out, re.M), out
 
 
 def test_plugin_gait_example_end_to_end(pig_run):

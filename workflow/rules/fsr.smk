@@ -1,6 +1,16 @@
-# Feasible stability regions: one job per condition (parallel on a cluster), then one combine job.
-# Solutions are cached in results/fsr/: later stages read the CSVs and never recompute them.
-FSR_CONDITIONS = ["S", "S_left", "S_right", "Pmid", "Ppeak"]
+# Feasible stability regions: one job per warm-start chain (parallel on a cluster), then one
+# combine job. A chain is a condition, or one boundary of S' and S'' (their upper and lower sweeps
+# share nothing). Solutions are cached in results/fsr/: later stages read the CSVs and never
+# recompute them.
+FSR_CHAINS = {  # chain -> (condition, bound option of `fsr solve`)
+    "S": ("S", ""),
+    "Pmid": ("Pmid", ""),
+    "Ppeak": ("Ppeak", ""),
+    "S_left_upper": ("S_left", "--bound upper"),
+    "S_left_lower": ("S_left", "--bound lower"),
+    "S_right_upper": ("S_right", "--bound upper"),
+    "S_right_lower": ("S_right", "--bound lower"),
+}
 
 
 # Optional counterbalance trial as the first initial guess of every point (as in the thesis).
@@ -8,7 +18,7 @@ TRIAL_GUESS = config["fsr"].get("trial_guess")
 
 
 wildcard_constraints:
-    condition="|".join(FSR_CONDITIONS),
+    chain="|".join(FSR_CHAINS),
 
 
 localrules:
@@ -57,12 +67,12 @@ rule fsr_solve:
         model=rules.fsr_model.output[0],
         trial_guess=[f"{RESULTS}/fsr/trial_guess.csv"] if TRIAL_GUESS else [],
     output:
-        batch=f"{RESULTS}/fsr/batches/{{condition}}.csv",
-        solutions=directory(f"{RESULTS}/fsr/solutions/{{condition}}"),
+        batch=f"{RESULTS}/fsr/batches/{{chain}}.csv",
+        solutions=directory(f"{RESULTS}/fsr/solutions/{{chain}}"),
     conda:
         "../envs/stabmargin.yaml"
     log:
-        f"{LOGS}/fsr/batches/{{condition}}.log",
+        f"{LOGS}/fsr/batches/{{chain}}.log",
     threads: 1
     resources:
         mem_mb=3000,
@@ -70,17 +80,19 @@ rule fsr_solve:
     # Exit status 3 means some points failed: they are recorded as failed in the CSV (and left out
     # of the spline by fsr_combine), which is a result, not a crash.
     params:
+        condition=lambda wc: FSR_CHAINS[wc.chain][0],
+        bound=lambda wc: FSR_CHAINS[wc.chain][1],
         trial=lambda wc, input: f"--trial-guess {input.trial_guess}" if TRIAL_GUESS else "",
     shell:
-        "python -m stabmargin fsr solve --config {input.model} --condition {wildcards.condition} "
-        "{params.trial} --out {output.batch} --solutions-dir {output.solutions} > {log} 2>&1 "
-        "|| [ $? -eq 3 ]"
+        "python -m stabmargin fsr solve --config {input.model} --condition {params.condition} "
+        "{params.bound} {params.trial} --out {output.batch} --solutions-dir {output.solutions} "
+        "> {log} 2>&1 || [ $? -eq 3 ]"
 
 
 rule fsr_combine:
     input:
         model=rules.fsr_model.output[0],
-        batches=expand(f"{RESULTS}/fsr/batches/{{condition}}.csv", condition=FSR_CONDITIONS),
+        batches=expand(f"{RESULTS}/fsr/batches/{{chain}}.csv", chain=FSR_CHAINS),
     output:
         points=report(f"{RESULTS}/fsr/fsr_points.csv", caption="../report/fsr_points.rst", category="Study 2"),
         continuous=f"{RESULTS}/fsr/fsr_continuous.csv",
@@ -99,7 +111,7 @@ rule fsr_record:
     input:
         model=rules.fsr_model.output[0],
         continuous=rules.fsr_combine.output.continuous,
-        solutions=expand(f"{RESULTS}/fsr/solutions/{{condition}}", condition=FSR_CONDITIONS),
+        solutions=expand(f"{RESULTS}/fsr/solutions/{{chain}}", chain=FSR_CHAINS),
     output:
         f"{REPORTS}/recordings/fsr/index.json",
     conda:
