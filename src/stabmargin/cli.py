@@ -141,9 +141,10 @@ def _plugins():
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        args.func(args)
+        code = args.func(args)
     except (ValueError, KeyError, OSError) as exc:
-        message = str(exc).strip("'\"")
+        # str(KeyError) adds quotes around the message; other messages keep theirs
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
         print(f"error: {message}", file=sys.stderr)
         return 1
-    return 0
+    return int(code or 0)  # a stage's own status, e.g. 3 = `fsr solve` with failed points

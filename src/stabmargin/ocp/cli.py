@@ -59,10 +59,13 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     rec.add_argument("--continuous", required=True, help="fsr_continuous.csv (the boundary drawn)")
     rec.add_argument("--out-dir", required=True)
     r = sub.add_parser("run", parents=[common], help="solve everything and combine")
-    r.add_argument("--out-dir", required=True)
-    r.add_argument("--workers", type=int, default=None)
-    r.add_argument("--starts", type=int, default=None)
-    r.add_argument("--conditions", default=None)
+    r.add_argument("--out-dir", required=True,
+                   help="writes batches/all.csv, fsr_points.csv and fsr_continuous.csv here")
+    r.add_argument("--workers", type=int, default=None,
+                   help="processes; the seven warm-start chains (S, Pmid, Ppeak, each boundary of "
+                        "S_left and S_right) are handed out longest first (default fsr.workers)")
+    r.add_argument("--starts", type=int, default=None, help="starts per point (config default)")
+    r.add_argument("--conditions", default=None, help="comma-separated subset of the conditions")
     r.add_argument("--trial-guess", default=None, help=trial_help)
     ap.set_defaults(func=run)
     return ap
