@@ -252,10 +252,14 @@ def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=
     """All conditions; each chain of warm-started points (``fsr_chains``) is one job for
     ``workers`` processes, taken longest-first as workers become free."""
     workers = workers or cfg["fsr"].get("workers", 1)
-    jobs = [(c, cfg, cbars, b if bounds is None else
-             (sorted(set(bounds) & set(b)) if b else bounds), n_starts, trial)
-            for c, b in fsr_chains(cfg, conditions)]
-    jobs = [j for j in jobs if j[3] is None or j[3]]
+    jobs = []
+    for c, chain_bounds in fsr_chains(cfg, conditions):
+        b = chain_bounds if bounds is None else \
+            bounds if chain_bounds is None else sorted(set(bounds) & set(chain_bounds))
+        if b is None or b:  # [] = this chain's bound was not asked for
+            jobs.append((c, cfg, cbars, b, n_starts, trial))
+    if not jobs:
+        return []
     if workers <= 1:
         out = [_worker(j) for j in jobs]
     else:
