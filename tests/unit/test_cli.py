@@ -4,7 +4,7 @@ import yaml
 from stabmargin.cli import main
 
 
-def test_failed_fsr_points_give_exit_status_3(tmp_path, capsys):
+def test_failed_fsr_points_give_exit_status_3(tmp_path):
     """The workflow's fsr_solve rule tells "some points failed" (3, recorded in the CSV) from a
     crash by the exit status, so main must pass the stage's status through."""
     from stabmargin.ocp.model import default_config_path

@@ -25,6 +25,16 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     assert re.search(r"^fsr_solve\s+7$", out, re.M), out
 
 
+def test_fsr_jobs_are_the_packages_warm_start_chains(root):
+    """fsr.smk spells out the chains of stabmargin.ocp.fsr.fsr_chains; they must not drift."""
+    from stabmargin.ocp.fsr import fsr_chains
+    from stabmargin.ocp.model import load_params
+    smk = (root / "workflow/rules/fsr.smk").read_text()
+    jobs = re.findall(r'^    "\w+": \("(\w+)", "(?:--bound )?(\w*)"\),$', smk, re.M)
+    chains = [(c, b[0] if b else "") for c, b in fsr_chains(load_params().raw)]
+    assert sorted(jobs) == sorted(chains) and len(jobs) == 7
+
+
 def test_plugin_gait_example_end_to_end(pig_run):
     workdir = pig_run
     results = workdir / "results/plugin_gait/study1"

@@ -2,6 +2,8 @@
 # combine job. A chain is a condition, or one boundary of S' and S'' (their upper and lower sweeps
 # share nothing). Solutions are cached in results/fsr/: later stages read the CSVs and never
 # recompute them.
+# The same split as stabmargin.ocp.fsr.fsr_chains (which `fsr run` schedules), spelled out here
+# because job names must be known when the workflow is parsed.
 FSR_CHAINS = {  # chain -> (condition, bound option of `fsr solve`)
     "S": ("S", ""),
     "Pmid": ("Pmid", ""),

@@ -42,8 +42,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     trial_help = ("CSV of a counterbalance trial in model coordinates (from `fsr trial-guess`), "
                   "resampled to the mesh and tried as the first start of every point")
     s.add_argument("--trial-guess", default=None, help=trial_help)
-    g = sub.add_parser("trial-guess", parents=[common], help="a counterbalance trial in the model's coordinates "
-                       "(frontal-plane joint angles, platform displacement) for --trial-guess")
+    g = sub.add_parser("trial-guess", parents=[common],
+                       help="a counterbalance trial in the model's coordinates (frontal-plane "
+                            "joint angles, platform displacement) for --trial-guess")
     g.add_argument("--study-config", required=True, help="the workflow's config.yaml")
     g.add_argument("--participant", required=True)
     g.add_argument("--trial", required=True, help="trial name in the trials sheet")

@@ -227,8 +227,9 @@ def fsr_chains(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, list | None]
     """
     chains = []
     for c in conditions:
-        bounds = sorted({t[2] for t in fsr_tasks(cfg, [c])}, reverse=True)
-        n = len(fsr_tasks(cfg, [c])) // max(len(bounds), 1)
+        tasks = fsr_tasks(cfg, [c])
+        bounds = sorted({t[2] for t in tasks}, reverse=True)
+        n = len(tasks) // max(len(bounds), 1)
         ds = make_condition(c, cfg).initial_contact == "ds"
         for b in (bounds if len(bounds) > 1 else [None]):
             chains.append(((ds, n), (c, None if b is None else [b])))

@@ -4,8 +4,8 @@ posture mapped onto the six-body model's coordinates and resampled to the colloc
 Model coordinates (``model.UPRIGHT`` = standing upright): ``q = (p_x, phi1, phi2, phi3, phi4)``
 with ``x`` leftward and angles measured from ``+x`` towards up: ``phi1`` right ankle -> right hip,
 ``phi2`` right hip -> left hip, ``phi3`` left hip -> left ankle, ``phi4`` left ankle -> sole (at
-right angles to the line from the left medial malleolus to the left ankle joint centre). ``p_x`` is the platform's lateral
-displacement from the window's first frame.
+right angles to the line from the left medial malleolus to the left ankle joint centre). ``p_x``
+is the platform's lateral displacement from the window's first frame.
 """
 from __future__ import annotations
 
@@ -45,7 +45,8 @@ def model_coordinates(hip_right, hip_left, ankle_right, ankle_left, ankle_left_m
     across = np.nanmean(np.asarray(hip_left) - np.asarray(hip_right), axis=0)
     across[vertical_axis] = 0.0
     if not np.isfinite(across).all() or np.linalg.norm(across) < 1e-6:
-        raise ValueError("cannot find the lateral direction: hip joint centres missing or coincident")
+        raise ValueError("cannot find the lateral direction: "
+                         "hip joint centres missing or coincident")
     left = across / np.linalg.norm(across)
     phi1 = _angle(ankle_right, hip_right, left, up)
     phi2 = _angle(hip_right, hip_left, left, up)

@@ -56,7 +56,6 @@ def trial_coordinates(study_config: str, participant: str, trial: str,
                           lm["ankle_right"][window], lm["ankle_left"][window],
                           lm["ankle_medial_left"][window], kin.platform_m[window])
     if not np.isfinite(q).all():
-        bad = np.flatnonzero(~np.isfinite(q).all(axis=1))
-        raise ValueError(f"{kin.data.source}: landmarks missing in frames "
-                         f"{kin.data.first_frame + onset + bad[0]}–{kin.data.first_frame + onset + bad[-1]}")
+        bad = kin.data.first_frame + onset + np.flatnonzero(~np.isfinite(q).all(axis=1))
+        raise ValueError(f"{kin.data.source}: landmarks missing in frames {bad[0]}–{bad[-1]}")
     return np.arange(stop - onset) / rate, q
