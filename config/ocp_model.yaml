@@ -118,6 +118,10 @@ ocp:
     # Same converged points and boundaries as without it; 20 % less wall time in the benchmark.
     max_resto_iter: 50
     mu_strategy: adaptive
+    # Linear solver: IPOPT's default, MUMPS. The KKT matrix (1674 x 1674, 21k nonzeros, 44k in
+    # its factor at N = 29) costs MUMPS ~5 ms a factorization, overhead rather than flops (MKL
+    # Pardiso: 4 ms). SPRAL, also built into this IPOPT, was 2-6x slower per solve (2026-12-17);
+    # HSL's MA27/MA57 would be loaded at run time from libhsl.so, which no reachable registry has.
     print_level: 0
 
 fsr:
