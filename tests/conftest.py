@@ -41,7 +41,8 @@ def pytest_collection_modifyitems(config, items):
         shared = [f for f in SHARED_RUNS if f in item.fixturenames or params.get("run") == f]
         return shared[0] if shared else item.nodeid.split("::")[0]
 
+    groups = {item.nodeid: group(item) for item in items}
     for item in items:
-        item.add_marker(pytest.mark.xdist_group(group(item)))
+        item.add_marker(pytest.mark.xdist_group(groups[item.nodeid]))
     rank = {g: i for i, g in enumerate(LONGEST_FIRST)}
-    items.sort(key=lambda item: rank.get(group(item), len(rank)))  # stable: file order kept
+    items.sort(key=lambda item: rank.get(groups[item.nodeid], len(rank)))  # stable: file order
