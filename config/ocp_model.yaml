@@ -119,9 +119,11 @@ ocp:
     max_resto_iter: 50
     mu_strategy: adaptive
     # Linear solver: IPOPT's default, MUMPS. The KKT matrix (1674 x 1674, 21k nonzeros, 44k in
-    # its factor at N = 29) costs MUMPS ~5 ms a factorization, overhead rather than flops (MKL
-    # Pardiso: 4 ms). SPRAL, also built into this IPOPT, was 2-6x slower per solve (2026-12-17);
-    # HSL's MA27/MA57 would be loaded at run time from libhsl.so, which no reachable registry has.
+    # its factor at N = 29, ~1.2 Mflop) is overhead-bound: MUMPS takes 0.73 s of a 1.2 s solve
+    # (96 factorizations, 178 back-solves); MKL Pardiso on the same matrix 2.3 ms a factorization
+    # and 0.76 ms a solve (<= 1.4x per iteration). SPRAL, also built into this IPOPT, was 2-6x
+    # slower per solve (2026-12-17); HSL's MA27/MA57 would be loaded at run time from libhsl.so,
+    # which no reachable registry has.
     print_level: 0
 
 fsr:
