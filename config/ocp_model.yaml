@@ -127,6 +127,22 @@ ocp:
     print_level: 0
 
 fsr:
+  # Start-state rule: what the left foot may do at t0 when a point that starts in double support
+  # (S, Pmid, Ppeak) releases it at once. The thesis fixes only q(t0) = q_ref; its velocities
+  # are free. The rule changes the boundary at small cbar (see the report's sensitivity table):
+  #   free          velocities free (the thesis): the planted foot may start sliding or rolling;
+  #   lift_only     the foot may only leave upward: sole velocity relative to the platform has
+  #                 no horizontal part, neither sole edge moves down (no roll into the floor);
+  #   foot_at_rest  J(q) qdot = 0: the foot is at rest on the platform at t0.
+  # A double-support phase (ds_phase_starts) always starts with the foot at rest. S' and S''
+  # start in single support: the rule does not apply. The workflow solves every rule (its
+  # fsr.start_states) and the lateral MoS uses one (lateral.fsr_start_state).
+  start_state: free
+  # Terminal condition, besides the CoM inside the stance foot by com_margin_m:
+  #   thesis       CoM velocity and acceleration equal to the platform's at tf (one instant);
+  #   static_hold  every joint at rest (rates and accelerations zero) and the activations steady
+  #                (u = a): a posture the torques can hold, not only a CoM momentarily at rest.
+  terminal: thesis
   cbar_S: [0.0, 0.25, 0.50, 0.75, 1.00]
   cbar_single: [1.00, 1.25, 1.50]
   cbar_perturbation: [0.0, 0.25, 0.50, 0.75, 1.00]

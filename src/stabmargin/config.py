@@ -42,6 +42,11 @@ def validate_config(cfg: dict, schema_path: str | Path = SCHEMA_PATH) -> dict:
     if errors:
         lines = [f"  {'/'.join(map(str, e.path)) or '(top)'}: {e.message}" for e in errors]
         raise ValueError("invalid configuration:\n" + "\n".join(lines))
+    fsr, lat = cfg.get("fsr", {}), cfg.get("lateral", {})
+    if fsr.get("enabled") and lat.get("fsr_start_state") not in fsr.get("start_states", []):
+        raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
+                         f"{lat.get('fsr_start_state')!r} is not among fsr/start_states "
+                         f"{fsr.get('start_states')}")
     return cfg
 
 

@@ -54,16 +54,32 @@ def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
     return f
 
 
-def read_continuous_fsr(path) -> pd.DataFrame:
+def read_continuous_fsr(path, start_state: str | None = None) -> pd.DataFrame:
     """Long table (condition, c_bar, boundary_m, l_b_m) from the FSR stage's continuous CSV, which
-    is wide (cbar, l_B_m, then one boundary column per condition). NaN boundaries (a condition
-    without enough converged points) are dropped, so using that condition raises an error."""
+    is wide (start_state, cbar, l_B_m, then one boundary column per condition; one complete table
+    per start-state rule). ``start_state`` selects the rule's table (required when the file has
+    several). NaN boundaries (a condition without enough converged points) are dropped, so using
+    that condition raises an error."""
     wide = pd.read_csv(path)
+    if "start_state" in wide.columns:
+        rules = list(dict.fromkeys(wide["start_state"]))
+        if start_state is None and len(rules) > 1:
+            raise ValueError(f"{path}: FSR tables for start-state rules {rules}; name one")
+        rule = start_state or rules[0]
+        if rule not in rules:
+            raise ValueError(f"{path}: no FSR for start-state rule {rule!r} (has {rules})")
+        wide = wide[wide["start_state"] == rule].drop(columns="start_state")
     if "condition" in wide.columns:
         return wide
     long = wide.melt(id_vars=["cbar", "l_B_m"], var_name="condition", value_name="boundary_m")
     long = long.rename(columns={"cbar": "c_bar", "l_B_m": "l_b_m"}).dropna(subset=["boundary_m"])
     return long[long["condition"] != "Hof"].reset_index(drop=True)
+
+
+def start_states_in(path) -> list[str]:
+    """The start-state rules a continuous FSR CSV holds tables for (in file order)."""
+    wide = pd.read_csv(path)
+    return list(dict.fromkeys(wide["start_state"])) if "start_state" in wide.columns else []
 
 
 def adjusted_mos(c_bar, com_velocity_m_s, omega0_rad_s: float, boundary_m):

@@ -8,14 +8,17 @@ import numpy as np
 import pandas as pd
 
 from . import lateral
+from .ocp.collocation import START_STATES
 
 STRATEGY_COLOURS = {"fBoS": "#1f77b4", "dBoS": "#d62728", "quiet": "#2ca02c"}
 MODEL_STYLES = {"Hof": ("k", "--"), "S": ("#1f77b4", "-"), "Pmid": ("#ff7f0e", "-"), "Ppeak": ("#9467bd", "-")}
 
 
-def lateral_tables(results: Path, fsr: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """ξ rows (trial × event × FSR model) and the per-trial strategy QC of the whole cohort, from
-    the CoM of the segment model's reference variant (WFM: the thesis' 13-segment Winter model)."""
+def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
+                   cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """ξ rows (start-state rule × trial × event × FSR model) and the per-trial strategy QC of the
+    whole cohort, from the CoM of the segment model's reference variant (WFM: the thesis'
+    13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``."""
     from .anthropometry import SegmentModel
 
     reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
@@ -28,13 +31,16 @@ def lateral_tables(results: Path, fsr: pd.DataFrame, cfg: dict) -> tuple[pd.Data
         for t in trials.itertuples():
             ids = {"participant": pid, "trial": t.trial}
             ts = ts_all[ts_all["trial"] == t.trial]
-            if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
-                r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
-                                              float(t.cfg_window_s), threshold, ids)
-                rows += r
-                decisions.append(d)
-            elif t.condition == "quiet":
-                rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids)
+            for rule, fsr in fsr_by_rule.items():
+                ids_rule = {"start_state": rule, **ids}
+                if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
+                    r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
+                                                  float(t.cfg_window_s), threshold, ids_rule)
+                    rows += r
+                    if rule == next(iter(fsr_by_rule)):  # the strategy does not depend on the FSR
+                        decisions.append({k: v for k, v in d.items() if k != "start_state"})
+                elif t.condition == "quiet":
+                    rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids_rule)
     return pd.DataFrame(rows), pd.DataFrame(decisions)
 
 
@@ -136,6 +142,60 @@ def fsr_figure(points: pd.DataFrame, fsr: pd.DataFrame, base: Path) -> None:
     plt.close(fig)
 
 
+def start_state_table(mos_all: pd.DataFrame) -> pd.DataFrame:
+    """Table 6.3's means (± SD, cm) under every start-state rule side by side: one row per event,
+    strategy and FSR model, one column per rule (Hof's does not depend on the rule)."""
+    t = mos_all.groupby(["start_state", "event", "strategy", "fsr_model"])["mos_cm"] \
+        .agg(n="count", mean_cm="mean", sd_cm="std").reset_index()
+    t["mean_sd_cm"] = [f"{m:.1f} ± {s:.1f}" if np.isfinite(s) else (f"{m:.1f}" if np.isfinite(m) else "–")
+                       for m, s in zip(t["mean_cm"], t["sd_cm"])]
+    wide = t.pivot_table(index=["event", "strategy", "fsr_model"], columns="start_state",
+                         values="mean_sd_cm", aggfunc="first")
+    order = {r: i for i, r in enumerate(START_STATES)}
+    wide = wide[sorted(wide.columns, key=lambda c: order.get(c, len(order)))]
+    wide.columns = [f"mos_cm_{c}" for c in wide.columns]
+    n = t.groupby(["event", "strategy", "fsr_model"])["n"].max().rename("n")
+    return wide.join(n).reset_index()
+
+
+START_STATE_STYLES = {"free": "-", "lift_only": "--", "foot_at_rest": ":"}
+
+
+def start_state_figure(points: pd.DataFrame, base: Path) -> None:
+    """The upper boundaries of S, Pmid and Ppeak under every start-state rule beside Hof's (cm);
+    failed points as crosses on Hof's line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if "start_state" not in points:
+        points = points.assign(start_state="free")
+    conds = ("S", "Pmid", "Ppeak")
+    fig, axes = plt.subplots(1, 3, figsize=(10, 3.6), sharey=True)
+    l_b = float(points["l_B_m"].iloc[0])
+    c = np.linspace(0, 1, 101)
+    for ax, cond in zip(axes, conds):
+        ax.plot(c, 100 * lateral.hof_boundary(c, l_b), "k-", lw=0.8, label="Hof")
+        g = points[(points["condition"] == cond) & (points["bound"] == "upper")]
+        for rule, gr in g.groupby("start_state", sort=False):
+            ok = gr[gr["success"].astype(str).str.lower() == "true"].sort_values("cbar")
+            bad = gr[gr["success"].astype(str).str.lower() != "true"]
+            colour = MODEL_STYLES.get(cond, ("k", "-"))[0]
+            ax.plot(ok["cbar"], 100 * ok["boundary_m"], START_STATE_STYLES.get(rule, "-"),
+                    marker="o", ms=3.5, color=colour, label=rule)
+            ax.scatter(bad["cbar"], 100 * bad["hof_boundary_m"], marker="x", color=colour, zorder=3)
+        ax.set_title(cond)
+        ax.set_xlabel("c̄")
+        ax.legend(fontsize=7, frameon=False)
+    axes[0].set_ylabel("upper boundary ċ/ω0 (cm, negative = rightward)")
+    fig.suptitle("FSR under each start-state rule (× = failed point)", fontsize=10)
+    fig.tight_layout()
+    for suffix in (".svg", ".pdf"):
+        fig.savefig(base.with_suffix(suffix), metadata={"Date": None} if suffix == ".svg" else {"CreationDate": None})
+    plt.close(fig)
+
+
 def cmd_lateral(args) -> None:
     """Adjusted lateral MoS (Hof, S, Pmid, Ppeak) at P1, P2 and quiet stance; strategy per trial;
     mixed ANOVAs with Greenhouse–Geisser correction and Bonferroni post hoc; Table 6.3; figures."""
@@ -145,24 +205,42 @@ def cmd_lateral(args) -> None:
     cfg = load_config(args.config)
     results = Path(cfg["results_dir"])
     out = results / "lateral"
-    fsr = lateral.read_continuous_fsr(args.fsr)
-    mos, decisions = lateral_tables(results, fsr, cfg)
-    if mos.empty:
+    rule = cfg["lateral"]["fsr_start_state"]
+    in_file = lateral.start_states_in(args.fsr)
+    rules = in_file or [rule]
+    if rule not in rules:
+        raise ValueError(f"{args.fsr}: lateral.fsr_start_state {rule!r} was not computed "
+                         f"(the file has {rules})")
+    # the configured rule first: it decides the analysis; the others are its sensitivity
+    by_rule = {r: lateral.read_continuous_fsr(args.fsr, r if in_file else None)
+               for r in [rule] + [r for r in rules if r != rule]}
+    fsr = by_rule[rule]
+    mos_all, decisions = lateral_tables(results, by_rule, cfg)
+    if mos_all.empty:
         raise ValueError("no large leftward perturbation or quiet trial to analyse")
+    mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     anova, posthoc, excluded = event_anovas(mos, cfg)
     table = lateral.summary_table(mos)
+    sensitivity = start_state_table(mos_all)
     out.mkdir(parents=True, exist_ok=True)
     for name, df in {"mos": mos, "strategy_qc": decisions, "anova": anova, "posthoc": posthoc,
-                     "outliers": excluded, "table_6_3": table}.items():
+                     "outliers": excluded, "table_6_3": table,
+                     "table_6_3_start_states": sensitivity}.items():
         write_csv_atomic(df, out / f"{name}.csv")
     write_text_atomic(table.pivot_table(index=["event", "strategy"], columns="fsr_model",
                                         values="mean_sd_cm", aggfunc="first").to_latex(),
                       out / "table_6_3.tex")
     for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
         phase_figure(mos, fsr, event, out / name)
-    fsr_figure(pd.read_csv(Path(args.fsr).with_name("fsr_points.csv")), fsr, out / "figure_fsr")
+    points = pd.read_csv(Path(args.fsr).with_name("fsr_points.csv"))
+    if "start_state" in points:
+        fsr_figure(points[points["start_state"] == rule], fsr, out / "figure_fsr")
+    else:
+        fsr_figure(points, fsr, out / "figure_fsr")
+    start_state_figure(points, out / "figure_fsr_start_states")
     write_json_atomic({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
-                       "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr)},
+                       "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr),
+                       "fsr_start_state": rule, "start_states_computed": rules},
                       out / "lateral_meta.json")
     print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
 

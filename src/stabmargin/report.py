@@ -46,6 +46,13 @@ ARTEFACTS = {
                            "Every FSR point: boundary ċ/ω0 (m, negative = rightward) and Hof's, solver status, "
                            "iterations, objective, constraint violation, wall time, starts; failed points are "
                            "marked failed and left out of the continuous FSR."),
+    "lateral/figure_fsr_start_states.svg": ("study2", "FSR under each start-state rule",
+                                            "Upper boundaries of S, Pmid and Ppeak under the free, "
+                                            "lift_only and foot_at_rest rules beside Hof's; × marks a "
+                                            "point that failed under that rule."),
+    "lateral/table_6_3_start_states.csv": ("study2", "Table 6.3 under each start-state rule",
+                                           "Mean ± SD of ξ (cm) per event, strategy and FSR model, one "
+                                           "column per start-state rule."),
     "lateral/figure_fsr.svg": ("study2", "FSR boundaries", "Boundary ċ/ω0 (cm) against c̄ for every condition, "
                                "beside Hof's; × marks a point that failed."),
     "lateral/strategy_qc.csv": ("qc", "Strategy per large leftward trial", "fBoS (counterbalance) or ΔBoS (step) "
@@ -121,6 +128,19 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
                           f"trial ({guess['participant']}, {guess['trial']}: frontal-plane posture "
                           f"over {guess.get('duration_s', 1.0):g} s from the perturbation onset) "
                           "resampled to the mesh.")
+        rules = cfg.get("fsr", {}).get("start_states", [f.get("start_state", "free")])
+        used = cfg.get("lateral", {}).get("fsr_start_state", f.get("start_state", "free"))
+        paras.append(
+            "Start-state rule. The thesis fixes only the initial posture, q(t0) = q_ref; the initial "
+            "velocities are free. For points that start in double support (S, Pmid, Ppeak) and release "
+            "the left foot at t0, that lets the planted foot start sliding or rolling at any speed. "
+            "The rules: free (velocities free, the thesis), lift_only (the left foot may "
+            "only leave the platform upward: no horizontal sole velocity relative to the platform and "
+            "neither sole edge moving down at t0) and foot_at_rest (J(q) q̇ = 0: the foot at rest on "
+            "the platform). A double-support phase always starts with the foot at rest; S′ and S″ start "
+            f"in single support, where no rule applies. Computed: {', '.join(rules)}; the adjusted "
+            f"lateral MoS, Table 6.3 and the mixed ANOVAs use '{used}'; the sensitivity table gives "
+            "Table 6.3 under every rule computed.")
     return paras
 
 

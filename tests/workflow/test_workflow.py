@@ -21,18 +21,24 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     assert "process_participant" in out and "simulate_cohort" in out
     assert re.search(r"^process_participant\s+10$", out, re.M), out
     assert re.search(r"^fsr_trial_guess\s+1$", out, re.M), out  # the thesis' trial guess
-    # one job per warm-start chain: S, Pmid, Ppeak and both boundaries of S' and S''
-    assert re.search(r"^fsr_solve\s+7$", out, re.M), out
+    # one job per warm-start chain and start-state rule: S, Pmid, Ppeak under each of the three
+    # rules, and both boundaries of S' and S'' (single support: no rule applies)
+    assert re.search(r"^fsr_solve\s+13$", out, re.M), out
 
 
 def test_fsr_jobs_are_the_packages_warm_start_chains(root):
     """fsr.smk spells out the chains of stabmargin.ocp.fsr.fsr_chains; they must not drift."""
-    from stabmargin.ocp.fsr import fsr_chains
+    from stabmargin.ocp.fsr import fsr_chains, starts_on_both_feet
     from stabmargin.ocp.model import load_params
+    cfg = load_params().raw
     smk = (root / "workflow/rules/fsr.smk").read_text()
-    jobs = re.findall(r'^    "\w+": \("(\w+)", "(?:--bound )?(\w*)"\),$', smk, re.M)
-    chains = [(c, b[0] if b else "") for c, b in fsr_chains(load_params().raw)]
-    assert sorted(jobs) == sorted(chains) and len(jobs) == 7
+    single = re.findall(r'^    "\w+": \("(\w+)", "--bound (\w+)"\),$', smk, re.M)
+    double = re.search(r'for c in \(([^)]*)\) for rule in START_STATES', smk).group(1)
+    double = re.findall(r'"(\w+)"', double)
+    chains = fsr_chains(cfg)
+    assert sorted(single) == sorted((c, b[0]) for c, b in chains if not starts_on_both_feet(c, cfg))
+    assert sorted(double) == sorted(c for c, b in chains if starts_on_both_feet(c, cfg))
+    assert all(b is None for c, b in chains if c in double) and len(single) + len(double) == 7
 
 
 def test_plugin_gait_example_end_to_end(pig_run):
@@ -90,6 +96,19 @@ def test_reduced_main_job_end_to_end(reduced_run):
     assert (anova["n"] == 3).all()
     points = pd.read_csv(results / "fsr/fsr_points.csv")
     assert set(points["condition"]) == {"S", "S_left", "S_right", "Pmid", "Ppeak"}
+    # one complete FSR per start-state rule; the rule applies to double-support starts only
+    rules = ["free", "lift_only", "foot_at_rest"]
+    assert list(dict.fromkeys(points["start_state"])) == rules
+    for rule in rules:
+        mine = points[points["start_state"] == rule]
+        assert set(mine["condition"]) == {"S", "S_left", "S_right", "Pmid", "Ppeak"}
+    single = points[points["condition"].isin(["S_left", "S_right"])]
+    assert single.groupby(["condition", "bound", "cbar"])["boundary_m"].nunique(dropna=False).max() == 1
+    continuous = pd.read_csv(results / "fsr/fsr_continuous.csv")
+    assert list(dict.fromkeys(continuous["start_state"])) == rules
+    sensitivity = pd.read_csv(results / "lateral/table_6_3_start_states.csv")
+    assert {f"mos_cm_{r}" for r in rules} <= set(sensitivity.columns)
+    assert (pd.read_csv(results / "lateral/mos.csv")["start_state"] == "free").all()
     converged = points[points["status"] == "Solve_Succeeded"]
     assert (converged["max_violation"] < 1e-6).all()
     mos = pd.read_csv(results / "lateral/mos.csv")
@@ -99,8 +118,12 @@ def test_reduced_main_job_end_to_end(reduced_run):
     index = (results / "reports/index.html").read_text()
     assert "These data are simulated" in index and "Table 4.3" in index
     assert "Feasible stability regions beside Hof" in index and "Table 6.3" in index
+    assert "Start-state rule" in index and "Table 6.3 under each start-state rule" in index
     fsr_recordings = sorted((results / "reports/recordings/fsr").glob("*.rrd"))
-    assert len(fsr_recordings) == len(converged)
+    # one recording per solution: S'/S'' rows repeat under every rule but are solved once
+    is_single = converged["condition"].isin(["S_left", "S_right"])
+    n_solutions = (~is_single).sum() + len(converged[is_single].drop_duplicates(["condition", "bound", "cbar"]))
+    assert len(fsr_recordings) == n_solutions
     assert "recordings/fsr/" in index
     # every recording of the run loads in this Rerun version
     verify_rrd(*sorted((results / "reports/recordings").glob("*/*.rrd")))

@@ -1,13 +1,14 @@
-# Feasible stability regions: one job per warm-start chain (parallel on a cluster), then one
-# combine job. A chain is a condition, or one boundary of S' and S'' (their upper and lower sweeps
-# share nothing). Solutions are cached in results/fsr/: later stages read the CSVs and never
-# recompute them.
+# Feasible stability regions: one job per warm-start chain and start-state rule (parallel on a
+# cluster), then one combine job. A chain is a condition, or one boundary of S' and S'' (their
+# upper and lower sweeps share nothing). Points that start in double support (S, Pmid, Ppeak) are
+# solved under every start-state rule of fsr.start_states; S' and S'' start in single support, so
+# no rule applies and they are solved once. Solutions are cached in results/fsr/: later stages
+# read the CSVs and never recompute them.
 # The same split as stabmargin.ocp.fsr.fsr_chains (which `fsr run` schedules), spelled out here
 # because job names must be known when the workflow is parsed.
-FSR_CHAINS = {  # chain -> (condition, bound option of `fsr solve`)
-    "S": ("S", ""),
-    "Pmid": ("Pmid", ""),
-    "Ppeak": ("Ppeak", ""),
+START_STATES = config["fsr"]["start_states"]
+FSR_CHAINS = {  # job -> (condition, options of `fsr solve`)
+    **{f"{c}.{rule}": (c, f"--start-state {rule}") for c in ("S", "Pmid", "Ppeak") for rule in START_STATES},
     "S_left_upper": ("S_left", "--bound upper"),
     "S_left_lower": ("S_left", "--bound lower"),
     "S_right_upper": ("S_right", "--bound upper"),
@@ -20,7 +21,7 @@ TRIAL_GUESS = config["fsr"].get("trial_guess")
 
 
 wildcard_constraints:
-    chain="|".join(FSR_CHAINS),
+    chain="|".join(c.replace(".", r"\.") for c in FSR_CHAINS),
 
 
 localrules:
@@ -83,11 +84,11 @@ rule fsr_solve:
     # of the spline by fsr_combine), which is a result, not a crash.
     params:
         condition=lambda wc: FSR_CHAINS[wc.chain][0],
-        bound=lambda wc: FSR_CHAINS[wc.chain][1],
+        options=lambda wc: FSR_CHAINS[wc.chain][1],
         trial=lambda wc, input: f"--trial-guess {input.trial_guess}" if TRIAL_GUESS else "",
     shell:
         "python -m stabmargin fsr solve --config {input.model} --condition {params.condition} "
-        "{params.bound} {params.trial} --out {output.batch} --solutions-dir {output.solutions} "
+        "{params.options} {params.trial} --out {output.batch} --solutions-dir {output.solutions} "
         "> {log} 2>&1 || [ $? -eq 3 ]"
 
 

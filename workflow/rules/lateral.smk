@@ -14,7 +14,9 @@ rule lateral_mos:
         figure_p1=report(f"{RESULTS}/lateral/figure_6_4.svg", caption="../report/figure_6_4.rst", category="Study 2"),
         figure_p2=report(f"{RESULTS}/lateral/figure_6_6.svg", caption="../report/figure_6_6.rst", category="Study 2"),
         figure_fsr=report(f"{RESULTS}/lateral/figure_fsr.svg", caption="../report/figure_fsr.rst", category="Study 2"),
-        other=multiext(f"{RESULTS}/lateral/", "figure_fsr.pdf", "strategy_qc.csv", "posthoc.csv", "outliers.csv",
+        start_states=report(f"{RESULTS}/lateral/table_6_3_start_states.csv", caption="../report/table_6_3_start_states.rst", category="Study 2"),
+        figure_start_states=report(f"{RESULTS}/lateral/figure_fsr_start_states.svg", caption="../report/figure_fsr_start_states.rst", category="Study 2"),
+        other=multiext(f"{RESULTS}/lateral/", "figure_fsr.pdf", "figure_fsr_start_states.pdf", "strategy_qc.csv", "posthoc.csv", "outliers.csv",
                        "table_6_3.tex", "figure_6_4.pdf", "figure_6_6.pdf", "lateral_meta.json"),
     conda:
         "../envs/stabmargin.yaml"

@@ -123,6 +123,10 @@ properties:
         description: "Outlier exclusion before the mixed ANOVAs: null (none) or {method: z, k: K} (a case with |z| > K in any cell is removed from every cell, and reported)."
         type: [object, "null"]
         default: null
+      fsr_start_state:
+        description: "The start-state rule of the FSR that the adjusted lateral MoS, Table 6.3 and the mixed ANOVAs use (one of fsr.start_states): free (the thesis: q(t0) fixed, velocities free), lift_only (the left foot may only leave the platform upward), foot_at_rest (J q̇ = 0). The report adds Table 6.3's P2 means under every rule computed."
+        enum: [free, lift_only, foot_at_rest]
+        default: free
   fsr:
     description: Feasible stability regions by direct collocation.
     type: object
@@ -130,6 +134,13 @@ properties:
     properties:
       enabled: {description: Compute the FSR stages., type: boolean, default: true}
       model: {description: Optimal-control model parameter file (YAML)., type: string, default: config/ocp_model.yaml}
+      start_states:
+        description: "Start-state rules under which the FSR points that start in double support (S, Pmid, Ppeak) are solved, each its own jobs: free (q(t0) = q_ref, velocities free, as the thesis states it), lift_only (the left foot may leave the platform only upward: no horizontal sole velocity, no edge moving down at t0), foot_at_rest (J q̇ = 0 at t0). S' and S'' start in single support and are solved once."
+        type: array
+        items: {enum: [free, lift_only, foot_at_rest]}
+        minItems: 1
+        uniqueItems: true
+        default: [free, lift_only, foot_at_rest]
       overrides:
         description: "Parameters of the model file to change for this run, by dotted path, e.g. {fsr.starts_per_point: 1, fsr.cbar_S: [0.75, 1.0], joints.hip.peak_torque_Nm_per_kg.positive: 1.8}; the run's resolved file is results/fsr/ocp_model.resolved.yaml."
         type: object

@@ -17,7 +17,9 @@ from pathlib import Path
 
 import pandas as pd
 
-COLUMNS = ["condition", "category", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
+from .collocation import START_STATES
+
+COLUMNS = ["condition", "category", "start_state", "terminal", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
            "status", "success", "iterations", "objective", "max_violation", "defect_max",
            "wall_time_s", "winning_start", "starts_tried", "starts_converged", "converged_starts",
            "rel_velocity_m_s", "tf_s", "t_switch_s", "note"]
@@ -36,6 +38,11 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     s.add_argument("--cbar", default=None, help="comma-separated subset of the cbar grid")
     s.add_argument("--bound", default=None, choices=["upper", "lower"])
     s.add_argument("--starts", type=int, default=None, help="starts per point (config default)")
+    s.add_argument("--start-state", default=None, choices=START_STATES,
+                   help="what the left foot may do at t0 when a double-support point releases it: "
+                        "free (the thesis: velocities free), lift_only (only upward), foot_at_rest "
+                        "(J qdot = 0); default fsr.start_state of the model file. No effect on "
+                        "S_left/S_right, which start in single support")
     s.add_argument("--out", required=True)
     s.add_argument("--solutions-dir", default=None,
                    help="also store each converged solution (t, X, U) as .npz here, for recordings")
@@ -67,6 +74,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         "S_left and S_right) are handed out longest first (default fsr.workers)")
     r.add_argument("--starts", type=int, default=None, help="starts per point (config default)")
     r.add_argument("--conditions", default=None, help="comma-separated subset of the conditions")
+    r.add_argument("--start-states", default=None,
+                   help="comma-separated start-state rules to solve, e.g. free,lift_only,foot_at_rest "
+                        "(default fsr.start_state of the model file)")
     r.add_argument("--trial-guess", default=None, help=trial_help)
     ap.set_defaults(func=run)
     return ap
@@ -96,45 +106,70 @@ def write_rows(rows, path) -> pd.DataFrame:
 
 
 def save_solutions(rows, out_dir: Path) -> None:
-    """Store the trajectory of every converged row as ``<condition>_<bound>_<cbar>.npz``."""
+    """Store the trajectory of every converged row as ``<condition>[_<rule>]_<bound>_<cbar>.npz``
+    (the start-state rule in the name for points that start in double support)."""
     from .recordings import save_solution
 
     out_dir.mkdir(parents=True, exist_ok=True)
     for r in rows:
         if "_trajectory" in r:
-            name = f"{r['condition']}_{r['bound']}_{r['cbar']:.2f}.npz"
+            rule = "" if r["start_state"] == "none" else f"_{r['start_state']}"
+            name = f"{r['condition']}{rule}_{r['bound']}_{r['cbar']:.2f}.npz"
             save_solution(out_dir / name, r["_trajectory"],
-                          {"condition": r["condition"], "bound": r["bound"], "cbar": r["cbar"],
-                           "boundary_m": r["boundary_m"]})
+                          {"condition": r["condition"], "start_state": r["start_state"],
+                           "bound": r["bound"], "cbar": r["cbar"], "boundary_m": r["boundary_m"]})
+
+
+def per_rule_points(df: pd.DataFrame, default_rule: str) -> pd.DataFrame:
+    """One complete FSR table per start-state rule: the rule's double-support rows plus the
+    single-support rows (S', S'': no rule applies, ``start_state`` "none" in a batch), repeated
+    under every rule so that selecting a rule gives every condition."""
+    ds = df[df["start_state"] != "none"]
+    ss = df[df["start_state"] == "none"]
+    rules = [r for r in START_STATES if r in set(ds["start_state"])] or [default_rule]
+    tables = [pd.concat([ds[ds["start_state"] == r], ss.assign(start_state=r)]) for r in rules]
+    out = pd.concat(tables, ignore_index=True)
+    out["_rule"] = out["start_state"].map({r: i for i, r in enumerate(START_STATES)})
+    out = out.sort_values(["_rule", "condition", "bound", "cbar"]).drop(columns="_rule")
+    return out.reset_index(drop=True)
 
 
 def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Concatenate batch CSVs into ``fsr_points.csv`` and write ``fsr_continuous.csv``."""
-    from .fsr import continuous_fsr
+    """Concatenate batch CSVs into ``fsr_points.csv`` and write ``fsr_continuous.csv``, both with
+    one complete table per start-state rule found in the batches (column ``start_state``)."""
+    from .fsr import continuous_fsr, start_state
     df = pd.concat([pd.read_csv(p) for p in inputs], ignore_index=True)
-    df = df.drop_duplicates(["condition", "cbar", "bound"], keep="last")
-    df = df.sort_values(["condition", "bound", "cbar"]).reset_index(drop=True)
+    if "start_state" not in df:
+        raise ValueError(f"{inputs[0]}: batch without a start_state column (written by an older "
+                         "version); solve it again")
+    df = df.drop_duplicates(["condition", "start_state", "cbar", "bound"], keep="last")
+    df = per_rule_points(df, start_state(cfg))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     df.to_csv(out / "fsr_points.csv", index=False)
-    rows = df.to_dict("records")
-    for r in rows:  # CSV round trip: booleans may come back as strings
-        r["success"] = str(r["success"]).lower() == "true"
     l_b = float(df["l_B_m"].dropna().iloc[0])
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        cont = continuous_fsr(rows, l_b, cfg["fsr"]["continuous_step"])
-    for w in caught:
-        print(f"warning: {w.message}", file=sys.stderr)
-    cdf = pd.DataFrame({k: v for k, v in cont.items()})
-    cdf.insert(1, "l_B_m", l_b)
+    tables = []
+    for rule, part in df.groupby("start_state", sort=False):
+        rows = part.to_dict("records")
+        for r in rows:  # CSV round trip: booleans may come back as strings
+            r["success"] = str(r["success"]).lower() == "true"
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            cont = continuous_fsr(rows, l_b, cfg["fsr"]["continuous_step"])
+        for w in caught:
+            print(f"warning ({rule}): {w.message}", file=sys.stderr)
+        cdf = pd.DataFrame({k: v for k, v in cont.items()})
+        cdf.insert(0, "start_state", rule)
+        cdf.insert(2, "l_B_m", l_b)
+        tables.append(cdf)
+    cdf = pd.concat(tables, ignore_index=True)
     cdf.to_csv(out / "fsr_continuous.csv", index=False)
     return df, cdf
 
 
 def run(args) -> int:
     """Execute the parsed ``fsr`` command; returns a process exit code."""
-    from .fsr import CONDITIONS, fsr_tasks, run_fsr, solve_condition
+    from .fsr import CONDITIONS, fsr_tasks, run_fsr, solve_condition, with_start_state
     cfg = _cfg(args)
     cmd = args.fsr_command
     if cmd == "trial-guess":
@@ -152,12 +187,14 @@ def run(args) -> int:
     if cmd == "solve":
         cbars = [float(x) for x in args.cbar.split(",")] if args.cbar else None
         bounds = [args.bound] if args.bound else None
+        if args.start_state:
+            cfg = with_start_state(cfg, args.start_state)
         rows = solve_condition(args.condition, cfg, cbars, bounds, args.starts,
                                _trial(args.trial_guess))
         if args.solutions_dir:
             save_solutions(rows, Path(args.solutions_dir))
         df = write_rows(rows, args.out)
-        print(df[["condition", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]
+        print(df[["condition", "start_state", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]
               .to_string(index=False))
         return 0 if all(r.get("success") for r in rows) else 3  # 3: some points failed
     if cmd == "record":
@@ -174,18 +211,19 @@ def run(args) -> int:
         return 0
     if cmd == "combine":
         df, _ = combine(args.inputs, args.out_dir, cfg)
-        print(df[["condition", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]
+        print(df[["condition", "start_state", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]
               .to_string(index=False))
         return 0
     if cmd == "run":
         conds = args.conditions.split(",") if args.conditions else CONDITIONS
+        rules = args.start_states.split(",") if args.start_states else None
         rows = run_fsr(cfg, conds, args.workers, n_starts=args.starts,
-                       trial=_trial(args.trial_guess))
+                       trial=_trial(args.trial_guess), start_states=rules)
         out = Path(args.out_dir)
         batch = out / "batches" / "all.csv"
         write_rows(rows, batch)
         df, _ = combine([batch], out, cfg)
-        print(df[["condition", "cbar", "bound", "boundary_m", "hof_boundary_m", "status",
+        print(df[["condition", "start_state", "cbar", "bound", "boundary_m", "hof_boundary_m", "status",
                   "winning_start"]].to_string(index=False))
         return 0
     raise ValueError(cmd)

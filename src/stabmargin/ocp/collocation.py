@@ -20,29 +20,41 @@ import casadi as ca
 import numpy as np
 
 from .conditions import Condition, Segment, build_mesh
-from .model import Model, relative_angles
+from .model import UPRIGHT, UPRIGHT_LEFT_STANCE, Model
 
 NX, NU = 18, 8
+# What the left foot may do at t0 when a point starting in double support releases it at once:
+#   free         q(t0) = q_ref only, velocities free (the thesis' initial condition); the planted
+#                foot may start sliding or rolling at any speed;
+#   lift_only    the foot may only leave the platform upward: no horizontal sole velocity
+#                relative to the platform, neither sole edge moving down (no roll into the floor);
+#   foot_at_rest J(q) qdot = 0: the foot starts at rest on the platform (sole, edges, roll).
+START_STATES = ("free", "lift_only", "foot_at_rest")
+# How the motion must end (in single stance on the stance foot, CoM inside it by com_margin_m):
+#   thesis       CoM velocity and acceleration equal to the platform's at tf (one instant);
+#   static_hold  a posture that can be held: every joint at rest (rates and accelerations zero)
+#                and the activations steady (u = a), so gravity is balanced by the springs and
+#                the activations within the torque limits, with the right-foot CoP constraints.
+TERMINALS = ("thesis", "static_hold")
 
 
-def _joint_coordinates():
+def joint_coordinates(stance: str = "right"):
     """Affine map between the model's states (q, dq, a) and the stored decision variables
-    (p_x, joint angles, pdot_x, joint angular velocities, a): ``x = STATE_FROM_JOINT z + OFFSET``.
+    (p_x, joint angles, pdot_x, joint angular velocities, a): ``x = T z + offset``.
 
     The joint angles and rates are those of ``model.relative_angles``/``relative_rates``, so
     the ranges of motion and the joint-velocity limit are simple variable bounds: no constraint
-    rows (and no slacks) in the KKT system, 236 fewer rows at N = 29.
+    rows (and no slacks) in the KKT system, 236 fewer rows at N = 29. An absolute angle is the
+    upright one plus (right stance) or minus (left stance) the sum of the joint angles below it.
     """
-    chain = np.tril(np.ones((4, 4)))              # absolute angle = sum of the joint angles
+    sign = 1.0 if stance == "right" else -1.0
+    chain = sign * np.tril(np.ones((4, 4)))
     T = np.eye(NX)
     T[1:5, 1:5] = chain
     T[6:10, 6:10] = chain
     offset = np.zeros(NX)
-    offset[1:5] = [np.pi / 2, 0.0, -np.pi / 2, -np.pi / 2]
+    offset[1:5] = (UPRIGHT if stance == "right" else UPRIGHT_LEFT_STANCE)[1:]
     return T, np.linalg.inv(T), offset
-
-
-STATE_FROM_JOINT, JOINT_FROM_STATE, STATE_OFFSET = _joint_coordinates()
 
 
 @dataclass
@@ -63,7 +75,8 @@ class Solution:
 class CollocationOCP:
     """The NLP of one condition (built once, solved for many ``q_ref``/``beta``)."""
 
-    def __init__(self, model: Model, cond: Condition, ocp_cfg: dict, ds_phase: bool = False):
+    def __init__(self, model: Model, cond: Condition, ocp_cfg: dict, ds_phase: bool = False,
+                 start_state: str = "foot_at_rest", terminal: str = "thesis"):
         """``ds_phase``: for points starting in double support, model a double-support phase of
         free duration in [ds_min_duration_s, cap] before lift-off (False: lift-off at t0).
 
@@ -73,7 +86,16 @@ class CollocationOCP:
         excludes every start where the foot would be pulled off at once. Both structures are
         solved for such points and the better converged one is kept (fsr.solve_point).
         """
-        self.model, self.cond, self.cfg = model, cond, ocp_cfg
+        if start_state not in START_STATES:
+            raise ValueError(f"unknown start_state {start_state!r}; expected one of {START_STATES}")
+        if terminal not in TERMINALS:
+            raise ValueError(f"unknown terminal condition {terminal!r}; expected one of {TERMINALS}")
+        self.terminal = terminal
+        if model.stance != cond.stance:
+            raise ValueError(f"condition {cond.name} stands on the {cond.stance} foot; the model "
+                             f"on the {model.stance}")
+        self.model, self.cond, self.cfg, self.start_state = model, cond, ocp_cfg, start_state
+        self.T, self.T_inv, self.offset = joint_coordinates(model.stance)
         ds = cond.initial_contact == "ds" and ds_phase
         self.mesh: list[Segment] = build_mesh(cond, ocp_cfg["n_nodes"],
                                               ocp_cfg["ds_intervals"] if ds else 0)
@@ -104,7 +126,7 @@ class CollocationOCP:
         """Split a decision vector into named arrays (column-major, as CasADi reshapes).
 
         ``X`` comes back as the model's states ``(q, dq, a)`` (absolute angles); the decision
-        vector stores them in joint coordinates (see ``JOINT_FROM_STATE``).
+        vector stores them in joint coordinates (see ``joint_coordinates``).
         """
         out = {}
         for name, (off, (r, c)) in self.blocks.items():
@@ -112,12 +134,11 @@ class CollocationOCP:
             if isinstance(w, (ca.SX, ca.MX)):
                 out[name] = ca.reshape(v, r, c)
                 if name == "X":
-                    out[name] = ca.mtimes(STATE_FROM_JOINT, out[name]) + \
-                        ca.repmat(STATE_OFFSET, 1, c)
+                    out[name] = ca.mtimes(self.T, out[name]) + ca.repmat(self.offset, 1, c)
             else:
                 out[name] = np.asarray(v, float).reshape((r, c), order="F")
                 if name == "X":
-                    out[name] = STATE_FROM_JOINT @ out[name] + STATE_OFFSET[:, None]
+                    out[name] = self.T @ out[name] + self.offset[:, None]
         return out
 
     def pack(self, parts: dict) -> np.ndarray:
@@ -127,7 +148,7 @@ class CollocationOCP:
             if name in parts:
                 v = np.broadcast_to(np.asarray(parts[name], float), (r, c))
                 if name == "X":
-                    v = JOINT_FROM_STATE @ (v - STATE_OFFSET[:, None])
+                    v = self.T_inv @ (v - self.offset[:, None])
                 w[off: off + r * c] = v.ravel(order="F")
         return w
 
@@ -170,22 +191,24 @@ class CollocationOCP:
         F, Mo = m.f_ground(q, dq, ddq)
         P = m.f_points(q)
         col = {n: P[:, i] for i, n in enumerate(m.point_names)}
-        sole = col["sole_l"]
+        sole = col["swing_sole"]
         Rz = F[1] - lam[1]
         MR = Mo - (sole[0] * lam[1] - sole[1] * lam[0] + lam[2])
         half = 0.5 * p.foot_width_m - cfg["cop_margin_m"]
-        grf = ca.vertcat(Rz, MR - (q[0] - half) * Rz, (q[0] + half) * Rz - MR)
+        x_st = q[0] + m.stance_offset_m   # centre of the stance foot
+        grf = ca.vertcat(Rz, MR - (x_st - half) * Rz, (x_st + half) * Rz - MR)
         lim = 0.5 * p.foot_width_m - cfg["cop_margin_m"] if cfg.get("left_foot_cop_in_ds", True) \
             else 1e3
         left = ca.vertcat(lam[1], lim * lam[1] - lam[2], lim * lam[1] + lam[2])
         d_ank = col["ankle_l"] - col["ankle_r"]
-        edges = ca.vertcat(col["edge_l_a"][1], col["edge_l_b"][1])
+        edges = ca.vertcat(col["swing_edge_a"][1], col["swing_edge_b"][1])
         edge_acc = ca.jtimes(ca.jtimes(edges, q, dq), q, dq) + ca.jtimes(edges, q, ddq)
         c, cd, cdd = m.f_com(q, dq, ddq)
+        self.f_edge_jacobian = ca.Function("edge_J", [q], [ca.jacobian(edges, q)])
         self.f_node = ca.Function(
             "node", [x, u, ddqb, lam, pacc],
             [xdot, res, ds_acc, grf, left, ca.dot(d_ank, d_ank), edges, edge_acc,
-             relative_angles(q), c, cd, cdd],
+             m.joint_angles(q), c, cd, cdd],
             ["x", "u", "ddqb", "lam", "pacc"],
             ["xdot", "res", "ds_acc", "grf", "left", "ank2", "edges", "edge_acc", "theta",
              "com", "comd", "comdd"])
@@ -254,8 +277,7 @@ class CollocationOCP:
         # initial configuration and platform state
         add(X[:5, 0] - par[:5], 0, 0, "q0")
         add(X[5, 0], self.cond.v0_m_s, self.cond.v0_m_s, "v0")
-        if self.cond.initial_contact == "ds":  # left foot at rest on the platform at t0
-            add(self.model.f_J(X[:5, 0]) @ X[5:10, 0], 0, 0, "Jdq0")
+        self._initial_velocity(X, add)
         if self.has_ds:
             add(tf - tds, 0.05, np.inf, "tss")
         if cfg.get("initial_activation", "free") == "zero":
@@ -284,16 +306,42 @@ class CollocationOCP:
         self.solver = ca.nlpsol("fsr", "ipopt", self.nlp,
                                 {"ipopt": ip, "print_time": False, "expand": False})
 
+    def _initial_velocity(self, X, add):
+        """Initial-velocity rows of a point starting with the left foot on the platform.
+
+        ``start_state`` (see START_STATES) decides what the left foot may do at t0 when it is
+        released at once; a double-support phase keeps the foot on the platform, so that NLP
+        structure always has the foot at rest (the holonomic constraint at velocity level).
+        """
+        if self.cond.initial_contact != "ds":
+            return
+        q0, dq0 = X[:5, 0], X[5:10, 0]
+        rule = "foot_at_rest" if self.has_ds else self.start_state
+        if rule == "foot_at_rest":
+            add(self.model.f_J(q0) @ dq0, 0, 0, "v0_foot_at_rest")
+        elif rule == "lift_only":
+            # sole x relative to the platform (row 0 of J) is zero: no sliding; both sole edges
+            # move up or not at all: no roll into the floor, no push through it
+            add(self.model.f_J(q0)[0, :] @ dq0, 0, 0, "v0_no_slide")
+            add(self.f_edge_jacobian(q0) @ dq0, 0, np.inf, "v0_edges_up")
+        elif rule != "free":
+            raise ValueError(f"unknown start_state {rule!r}; expected one of {START_STATES}")
+
     def _terminal(self, V, add):
-        """Rest in right single stance: CoM inside the right foot, velocity/acc = platform's."""
+        """Rest in single stance: CoM inside the stance foot, velocity/acc = platform's."""
         X, p, cfg = V["X"], self.model.p, self.cfg
         i, s = len(self.mesh) - 1, self.mesh[-1]
         o = self.f_node(X[:, -1], V["U"][:, -1], V[f"A{i}"][:, -1], ca.SX.zeros(3), s.acc)
         com, comd, comdd = o[9], o[10], o[11]
         half = 0.5 * p.foot_width_m - cfg["com_margin_m"]
-        add(com[0] - X[0, -1], -half, half, "T_com")
-        add(comd - ca.vertcat(X[5, -1], 0), 0, 0, "T_vel")
-        add(comdd - ca.vertcat(s.acc, 0), 0, 0, "T_acc")
+        add(com[0] - X[0, -1] - self.model.stance_offset_m, -half, half, "T_com")
+        if self.terminal == "thesis":
+            add(comd - ca.vertcat(X[5, -1], 0), 0, 0, "T_vel")
+            add(comdd - ca.vertcat(s.acc, 0), 0, 0, "T_acc")
+        else:  # static_hold; the CoM velocity/acceleration rows would be implied (redundant)
+            add(X[6:10, -1], 0, 0, "T_joints_at_rest")
+            add(V[f"A{i}"][:, -1], 0, 0, "T_joints_not_accelerating")
+            add(V["U"][:, -1] - X[10:, -1], 0, 0, "T_activation_steady")
 
     def _bounds(self):
         lo, hi = self.pack({}) - np.inf, self.pack({}) + np.inf

@@ -22,7 +22,10 @@ class Condition:
     ----------
     name : {"S", "S_left", "S_right", "Pmid", "Ppeak"}
     initial_contact : {"ds", "ss"}
-        Double support (left foot flat on the platform) or right single support at t0.
+        Double support (left foot flat on the platform) or single support at t0.
+    stance : {"right", "left"}
+        The foot the body stands on in single support (and ends on): right for every condition
+        but S' (single support on the left foot, the mirror of S'').
     v0_m_s : float
         Platform velocity at t0 (m/s, + = leftward).
     pieces : tuple of (t_end_s, acc_m_s2)
@@ -33,6 +36,7 @@ class Condition:
     initial_contact: str
     v0_m_s: float = 0.0
     pieces: tuple = field(default_factory=tuple)
+    stance: str = "right"
 
     @property
     def category(self) -> str:
@@ -63,9 +67,11 @@ def make_condition(name: str, cfg: dict) -> Condition:
     """Condition by name from the YAML ``perturbation`` section."""
     acc, vp = cfg["perturbation"]["acceleration_m_s2"], cfg["perturbation"]["peak_velocity_m_s"]
     t_acc = vp / acc  # duration of each half of the square wave
-    if name in ("S", "S_left"):
+    if name == "S":
         return Condition(name, "ds")
-    if name == "S_right":
+    if name == "S_left":   # S': single support on the left foot for the whole motion
+        return Condition(name, "ss", stance="left")
+    if name == "S_right":  # S'': single support on the right foot
         return Condition(name, "ss")
     if name == "Pmid":  # v = vp/2: half the acceleration phase left, then the deceleration
         return Condition(name, "ds", vp / 2, ((t_acc / 2, acc), (t_acc * 1.5, -acc)))

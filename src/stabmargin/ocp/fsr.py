@@ -18,7 +18,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, interp1d
 
 from . import guesses as G
-from .collocation import CollocationOCP
+from .collocation import START_STATES, CollocationOCP
 from .conditions import make_condition
 from .model import Model, params_from_dict
 from .verify import explicit_defects
@@ -98,7 +98,9 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     """
     main = ocps["liftoff_t0"]
     p = main.model.p
-    row = dict(condition=main.cond.name, category=main.cond.category, cbar=cbar, bound=bound,
+    rule = main.start_state if main.cond.initial_contact == "ds" else "none"
+    row = dict(condition=main.cond.name, category=main.cond.category,
+               start_state=rule, terminal=main.terminal, cbar=cbar, bound=bound,
                l_B_m=p.bos_width_m, hof_boundary_m=float(hof_boundary(cbar, p.bos_width_m, bound)))
     t0 = time.perf_counter()
     try:
@@ -109,6 +111,8 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
         return row, None
     beta = 1.0 if bound == "upper" else -1.0
     ds = ocps.get("ds_phase")
+    # the trial is a counterbalance on the right foot: no start for a left-stance point
+    trial = trial if main.model.stance == "right" else None
     names, n_ds = plan_starts(n_starts, prev is not None, trial is not None, ds is not None,
                               ds_starts)
     sols = []
@@ -151,13 +155,22 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     return row, ((best.ocp, best.w) if best.success else None)
 
 
+def start_state(cfg: dict) -> str:
+    """The run's start-state rule (``fsr.start_state``; see collocation.START_STATES)."""
+    rule = cfg["fsr"].get("start_state", "free")
+    if rule not in START_STATES:
+        raise ValueError(f"fsr.start_state {rule!r}: expected one of {START_STATES}")
+    return rule
+
+
 def build_condition(name: str, cfg: dict) -> dict:
     """The NLP structures of one condition: ``{"liftoff_t0": OCP[, "ds_phase": OCP]}``."""
-    model = Model(params_from_dict(cfg))
     cond = make_condition(name, cfg)
-    ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"])}
+    model = Model(params_from_dict(cfg), stance=cond.stance)
+    kw = dict(start_state=start_state(cfg), terminal=cfg["fsr"].get("terminal", "thesis"))
+    ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"], **kw)}
     if cond.initial_contact == "ds" and cfg["ocp"].get("ds_phase_starts", 1):
-        ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True)
+        ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True, **kw)
     return ocps
 
 
@@ -207,12 +220,14 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
                 by_cb[cb]["wall_time_s"] = row["wall_time_s"]
         rows += list(by_cb.values())
     if cond.category == "S" and name == "S" and (bounds is None or "lower" in bounds):
-        rows += [_defined_lower(model.p, cb, name) for cb in sorted({t[1] for t in tasks})]
+        rows += [_defined_lower(model.p, cb, name, ocps["liftoff_t0"].start_state,
+                                ocps["liftoff_t0"].terminal)
+                 for cb in sorted({t[1] for t in tasks})]
     return sorted(rows, key=lambda r: (r["bound"], r["cbar"]))
 
 
-def _defined_lower(p, cbar, name):
-    return dict(condition=name, category="S", cbar=cbar, bound="lower", l_B_m=p.bos_width_m,
+def _defined_lower(p, cbar, name, rule, terminal):
+    return dict(condition=name, category="S", start_state=rule, terminal=terminal, cbar=cbar, bound="lower", l_B_m=p.bos_width_m,
                 hof_boundary_m=0.0, boundary_m=0.0, rel_velocity_m_s=0.0, status="defined",
                 success=True, starts_tried=0, starts_converged=0, wall_time_s=0.0)
 
@@ -230,10 +245,23 @@ def fsr_chains(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, list | None]
         tasks = fsr_tasks(cfg, [c])
         bounds = sorted({t[2] for t in tasks}, reverse=True)
         n = len(tasks) // max(len(bounds), 1)
-        ds = make_condition(c, cfg).initial_contact == "ds"
+        ds = starts_on_both_feet(c, cfg)
         for b in (bounds if len(bounds) > 1 else [None]):
             chains.append(((ds, n), (c, None if b is None else [b])))
     return [ch for _, ch in sorted(chains, key=lambda x: x[0], reverse=True)]
+
+
+def starts_on_both_feet(condition: str, cfg: dict) -> bool:
+    """True if the condition's points start in double support (the start-state rule applies)."""
+    return make_condition(condition, cfg).initial_contact == "ds"
+
+
+def with_start_state(cfg: dict, rule: str) -> dict:
+    """A copy of the model configuration with ``fsr.start_state = rule``."""
+    out = json.loads(json.dumps(cfg))
+    out["fsr"]["start_state"] = rule
+    start_state(out)  # validates the name
+    return out
 
 
 _BUILT: dict = {}  # a worker process's NLPs, reused by its next chain of the same condition
@@ -249,16 +277,26 @@ def _worker(args):
 
 
 def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=None,
-            bounds=None, n_starts=None, trial=None) -> list[dict]:
+            bounds=None, n_starts=None, trial=None, start_states=None) -> list[dict]:
     """All conditions; each chain of warm-started points (``fsr_chains``) is one job for
-    ``workers`` processes, taken longest-first as workers become free."""
+    ``workers`` processes, taken longest-first as workers become free.
+
+    ``start_states``: the start-state rules to solve (default: the configuration's one). Chains
+    of conditions that start in double support are solved once per rule; single-support chains
+    (the rule does not apply) once, their rows marked ``start_state = "none"``.
+    """
     workers = workers or cfg["fsr"].get("workers", 1)
+    rules = list(start_states or [start_state(cfg)])
     jobs = []
     for c, chain_bounds in fsr_chains(cfg, conditions):
         b = chain_bounds if bounds is None else \
             bounds if chain_bounds is None else sorted(set(bounds) & set(chain_bounds))
-        if b is None or b:  # [] = this chain's bound was not asked for
-            jobs.append((c, cfg, cbars, b, n_starts, trial))
+        if not (b is None or b):  # [] = this chain's bound was not asked for
+            continue
+        for rule in (rules if starts_on_both_feet(c, cfg) else rules[:1]):
+            jobs.append((c, with_start_state(cfg, rule), cbars, b, n_starts, trial))
+    # longest first across rules too: every rule's double-support chains before the others
+    jobs.sort(key=lambda j: not starts_on_both_feet(j[0], cfg))
     if not jobs:
         return []
     if workers <= 1:
@@ -268,7 +306,8 @@ def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=
             out = list(pool.imap_unordered(_worker, jobs, chunksize=1))
     rows = [r for rows in out for r in rows]
     order = {c: i for i, c in enumerate(conditions)}
-    return sorted(rows, key=lambda r: (order[r["condition"]], r["bound"], r["cbar"]))
+    return sorted(rows, key=lambda r: (order[r["condition"]], r["start_state"], r["bound"],
+                                       r["cbar"]))
 
 
 def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,

@@ -6,7 +6,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .collocation import CollocationOCP
-from .model import UPRIGHT, Dynamics, Model, relative_angles
+from .model import UPRIGHT, Dynamics, Model
 
 _REF_CACHE: dict = {}
 
@@ -40,7 +40,7 @@ def reference_configuration(model: Model, cbar: float, contact: str, clearance_m
     target = -0.5 * p.foot_width_m + cbar * p.bos_width_m
     g = [q[0], com[0] - target]
     lbg, ubg = [0, 0], [0, 0]
-    th = relative_angles(q)
+    th = model.joint_angles(q)
     g.append(th)
     lbg += list(p.rom_lo + rom_margin_rad)
     ubg += list(p.rom_hi - rom_margin_rad)
@@ -53,27 +53,38 @@ def reference_configuration(model: Model, cbar: float, contact: str, clearance_m
         lbg += [0, 0, 0]
         ubg += [0, 0, 0]
     else:
-        g.append(ca.vertcat(col["edge_l_a"][1], col["edge_l_b"][1]))
+        g.append(ca.vertcat(col["swing_edge_a"][1], col["swing_edge_b"][1]))
         lbg += [clearance_m] * 2
         ubg += [np.inf] * 2
     solver = ca.nlpsol("qref", "ipopt", {"x": q, "f": ca.sumsqr(th), "g": ca.vertcat(*g)},
                        {"ipopt": {"print_level": 0, "tol": 1e-12}, "print_time": False})
     best = None
-    for x0 in _posture_starts(cbar):  # small multistart: the NLP is non-convex for cbar > 1
+    starts = _posture_starts(model, cbar)
+    for x0 in starts:  # small multistart: the NLP is non-convex for cbar > 1
         r = solver(x0=x0, lbg=np.array(lbg, float), ubg=np.array(ubg, float))
         if solver.stats()["return_status"] == "Solve_Succeeded" and \
                 (best is None or float(r["f"]) < float(best["f"])):
             best = r
     if best is None:
         raise RuntimeError(f"no reference configuration for cbar={cbar}, contact={contact} "
-                           f"within the ranges of motion (IPOPT, {len(_posture_starts(cbar))} starts)")
+                           f"within the ranges of motion (IPOPT, {len(starts)} starts)")
     qr = np.asarray(best["x"]).ravel()
     _REF_CACHE[key] = qr
     return qr.copy()
 
 
-def _posture_starts(cbar):
-    """Upright plus leaning postures (legs tilted towards the CoM target, left leg abducted)."""
+def _posture_starts(model: Model, cbar):
+    """Upright plus leaning postures (legs tilted towards the CoM target, swing leg abducted).
+
+    A left-stance model gets the mirror images of the right stance's starts for 1 - cbar
+    (absolute angles phi -> pi - phi).
+    """
+    if model.stance == "left":
+        return [np.r_[0.0, np.pi - q[1:]] for q in _right_stance_starts(1.0 - cbar)]
+    return _right_stance_starts(cbar)
+
+
+def _right_stance_starts(cbar):
     lean = np.clip(cbar - 0.5, -0.6, 1.2) * 0.5
     out = [UPRIGHT.copy()]
     for k, abd in ((1.0, 0.0), (1.0, 0.4), (0.5, 0.6)):
@@ -87,9 +98,9 @@ def _posture_starts(cbar):
 
 
 def terminal_posture(model: Model, with_activation: bool = False):
-    """Static right single stance (CoM inside the right foot, left foot >= 3 mm up), least
-    squared activation; the guesses' target. The hip abductors (96.75 N m) cannot hold a level
-    pelvis on one leg in this model, so the posture leans the trunk over the stance hip.
+    """Static single stance on the model's stance foot (CoM inside it, swing foot >= 3 mm up),
+    least squared activation; the guesses' target. The hip abductors (96.75 N m) cannot hold a
+    level pelvis on one leg in this model, so the posture leans the trunk over the stance hip.
 
     Returns ``q`` (5,), or ``(q, a)`` with the static activations (8,) if ``with_activation``.
     """
@@ -103,14 +114,14 @@ def terminal_posture(model: Model, with_activation: bool = False):
         col = {n: P[:, i] for i, n in enumerate(model.point_names)}
         c = model.f_com(q, ca.SX.zeros(5), ca.SX.zeros(5))[0]
         d = col["ankle_l"] - col["ankle_r"]
-        g = ca.vertcat(q[0], res, c[0], relative_angles(q), col["edge_l_a"][1],
-                       col["edge_l_b"][1], ca.dot(d, d))
+        g = ca.vertcat(q[0], res, c[0] - model.stance_offset_m, model.joint_angles(q),
+                       col["swing_edge_a"][1], col["swing_edge_b"][1], ca.dot(d, d))
         half = 0.5 * p.foot_width_m - 0.005
         lbg = np.r_[0, [0] * 4, -half, p.rom_lo + 1e-3, 3e-3, 3e-3, 0.21 ** 2]
         ubg = np.r_[0, [0] * 4, half, p.rom_hi - 1e-3, np.inf, np.inf, np.inf]
         solver = ca.nlpsol("stance", "ipopt", {"x": ca.vertcat(q, a), "f": ca.sumsqr(a), "g": g},
                            {"ipopt": {"print_level": 0}, "print_time": False})
-        r = solver(x0=np.r_[UPRIGHT, [0.3] * 8], lbx=np.r_[[-10] * 5, [0] * 8],
+        r = solver(x0=np.r_[model.upright, [0.3] * 8], lbx=np.r_[[-10] * 5, [0] * 8],
                    ubx=np.r_[[10] * 5, [1] * 8], lbg=lbg, ubg=ubg)
         if solver.stats()["return_status"] != "Solve_Succeeded":
             raise RuntimeError("no static single stance on the right foot")
@@ -183,12 +194,12 @@ def simulation_guess(ocp: CollocationOCP, q_ref, tf=1.0, tds=0.02, kp=300.0, kd=
     """
     m, cond = ocp.model, ocp.cond
     dyn = Dynamics(m)
-    th_T = np.asarray(relative_angles(terminal_posture(m))).ravel()
+    th_T = np.asarray(m.joint_angles(terminal_posture(m))).ravel()
     p = m.p
 
     def control(x):
-        th = np.asarray(relative_angles(x[:5])).ravel()
-        thd = np.array([x[6], x[7] - x[6], x[8] - x[7], x[9] - x[8]])
+        th = np.asarray(m.joint_angles(x[:5])).ravel()
+        thd = np.asarray(m.joint_rates(x[5:10])).ravel()
         gam = kp * (th_T - th) - kd * thd
         u = np.zeros(8)
         u[0::2] = np.clip(gam / p.torque_max[0::2], 0, 1)
