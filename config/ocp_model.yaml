@@ -56,11 +56,13 @@ joints:
     stiffness_frac_mgcz: 0.025    # K_H = 18.6 N m/rad
     damping_Nms_per_rad: 3.33
     peak_torque_Nm_per_kg: {positive: 1.29, negative: 0.75}   # abduction, adduction
-    # NB: 1.29 N m/kg (96.75 N m) cannot hold a level pelvis in right single stance with this
-    # anthropometry (needs 126.6 N m = 1.69 N m/kg: HAT 85.8 + left leg 37.1 + foot 3.7); the
-    # static stance must lean the trunk to the hip ROM limits. Points whose initial momentum
-    # cannot carry the body into that stance (S, Pmid at cbar < 0.5) come out infeasible. With
-    # 1.8 N m/kg they solve (sensitivity reported by the FSR engineer).
+    # NB: 1.29 N m/kg (96.75 N m) cannot hold a LEVEL pelvis in right single stance with this
+    # anthropometry (that needs 126.6 N m = 1.69 N m/kg: HAT 85.8 + left leg 37.1 + foot 3.7),
+    # but a static single stance within every range of motion and torque limit exists, e.g. the
+    # stance leg everted 0.22 rad with the hip line tilted 0.13 rad, every joint >= 0.1 rad
+    # inside its range (tests/unit/ocp/test_static_stance.py). (The least-activation stance that the initial guesses aim at leans to the hip
+    # limits only because leaning further costs less activation.) What makes small cbar fail is
+    # the start-state rule foot_at_rest (fsr.start_state), not the hip strength.
     range_rad: {positive: 0.71, negative: 0.45}               # abduction, adduction
 
 activation:
@@ -84,6 +86,12 @@ ocp:
   ds_min_duration_s: 0.02
   ds_max_duration_s: 0.3     # and never past (first platform event - 0.02 s)
   ds_phase_starts: 1         # of a point's starts, this many go to (b), warm-started from the best (a)
+  # Iteration cap of (b), below ipopt.max_iter: a start that has not converged by then is
+  # dismissed as failed. In the three-rule run of 2026-12-18 (45 point-rules) the 12 converged
+  # (b) starts needed 51-125 iterations, the 27 failed ones ran 173-400 (at the small cbar where
+  # a foot at rest at t0 cannot be unloaded in time) and none beat (a): (b) took 40 % of the
+  # solver time. null: ipopt.max_iter.
+  ds_phase_max_iter: 150
   baumgarte_per_s: 10.0      # DS acceleration-level constraint stabilisation (0 = none)
   foot_clearance_m: 0.001
   # After lift-off the 1 mm clearance is required as clearance*(1 - exp(-(t - t_lift)/tau)):

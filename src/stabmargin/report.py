@@ -141,7 +141,39 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
             f"in single support, where no rule applies. Computed: {', '.join(rules)}; the adjusted "
             f"lateral MoS, Table 6.3 and the mixed ANOVAs use '{used}'; the sensitivity table gives "
             "Table 6.3 under every rule computed.")
+        paras.append("Modelling and solver choices that the thesis does not state (named parameters "
+                     "of the model file, with the values of this run): " + "; ".join(
+                         f"{text} ({value})" for text, value in fsr_choices(ocp)) + ".")
     return paras
+
+
+def fsr_choices(ocp: dict) -> list[tuple[str, str]]:
+    """(what, value) of each FSR choice beyond the thesis, from the run's model file."""
+    o, f = ocp["ocp"], ocp["fsr"]
+    vmax = o.get("joint_velocity_max_rad_s")
+    return [
+        ("relative joint angular velocity bound, against sub-mesh spinning of the 1 kg foot",
+         f"joint_velocity_max_rad_s = {vmax:g} rad/s" if vmax else "joint_velocity_max_rad_s = none"),
+        ("effort and excitation-smoothness regularisers added to the objective, which alone leaves "
+         "the motion undetermined", f"effort_weight = {o.get('effort_weight', 0):g}, "
+                                    f"smoothness_weight = {o.get('smoothness_weight', 0):g}"),
+        ("terminal condition", f"fsr.terminal = {f.get('terminal', 'thesis')}"),
+        ("start-state rule of a single solve (the workflow solves fsr.start_states)",
+         f"fsr.start_state = {f.get('start_state', 'free')}"),
+        ("double-support phase of free duration before lift-off, as a second NLP structure",
+         f"{o.get('ds_phase_starts', 1)} start(s) per point, duration "
+         f"[{o.get('ds_min_duration_s', 0.02):g}, {o.get('ds_max_duration_s', 0.3):g}] s, "
+         f"{o.get('ds_intervals', 3)} mesh intervals, at most {o.get('ds_phase_max_iter') or o['ipopt']['max_iter']} "
+         "iterations"),
+        ("Baumgarte stabilisation of the double-support constraint",
+         f"baumgarte_per_s = {o.get('baumgarte_per_s', 0):g} 1/s"),
+        ("foot clearance after lift-off ramped in", f"clearance_time_constant_s = "
+                                                     f"{o.get('clearance_time_constant_s', 0):g} s"),
+        ("left-foot CoP kept inside the foot in double support",
+         f"left_foot_cop_in_ds = {o.get('left_foot_cop_in_ds', True)}"),
+        ("initial activations", f"initial_activation = {o.get('initial_activation', 'free')}"),
+        ("trunk CoM height", f"hat_com_mode = {ocp.get('hat_com_mode', 'match_com_height')}"),
+    ]
 
 
 def _sha256(path: Path) -> str:

@@ -21,7 +21,7 @@ from .collocation import START_STATES
 
 COLUMNS = ["condition", "category", "start_state", "terminal", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
            "status", "success", "iterations", "objective", "max_violation", "defect_max",
-           "wall_time_s", "winning_start", "starts_tried", "starts_converged", "converged_starts",
+           "wall_time_s", "winning_start", "starts_tried", "starts_converged", "converged_starts", "start_log",
            "rel_velocity_m_s", "tf_s", "t_switch_s", "note"]
 
 

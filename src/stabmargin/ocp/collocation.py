@@ -303,6 +303,9 @@ class CollocationOCP:
         self.f_relv = ca.Function("v", [w], [self.f_rel_vel0])
         ip = dict(cfg.get("ipopt", {}))
         ip.setdefault("print_level", 0)
+        if self.has_ds and cfg.get("ds_phase_max_iter"):  # see the model file
+            ip["max_iter"] = min(int(cfg["ds_phase_max_iter"]), int(ip.get("max_iter", 3000)))
+        self.max_iter = int(ip.get("max_iter", 3000))
         self.solver = ca.nlpsol("fsr", "ipopt", self.nlp,
                                 {"ipopt": ip, "print_time": False, "expand": False})
 
@@ -380,8 +383,7 @@ class CollocationOCP:
             r = self.solver(x0=w0, p=par, lbx=self.lbw, ubx=self.ubw, lbg=self.lbg, ubg=self.ubg)
             stats = self.solver.stats()
             status, iters = stats["return_status"], int(stats.get("iter_count", -1))
-            if status == "Maximum_Iterations_Exceeded" and \
-                    iters < int(self.cfg.get("ipopt", {}).get("max_iter", 3000)):
+            if status == "Maximum_Iterations_Exceeded" and iters < self.max_iter:
                 # IPOPT reports max_resto_iter this way: the NLP looked locally infeasible
                 status += " (restoration phase)"
             w = np.asarray(r["x"]).ravel()

@@ -144,6 +144,9 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
                winning_start=best.start if best.success else "",
                starts_tried=len(sols), starts_converged=len(good),
                converged_starts=";".join(s.start for s in good),
+               # every start: name, IPOPT iterations, converged or not, seconds
+               start_log=";".join(f"{s.start}:{s.iterations}:{'ok' if s.success else 'failed'}:"
+                                  f"{s.wall_time_s:.2f}" for s in sols),
                wall_time_s=time.perf_counter() - t0)
     if main.cond.initial_contact == "ss":
         row["t_switch_s"] = np.nan
@@ -213,11 +216,13 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
             row, sol = solve_point(ocps, cb, b, 1, solved[near], ds_starts=0)
             row["starts_tried"] += by_cb[cb]["starts_tried"]
             row["wall_time_s"] += by_cb[cb]["wall_time_s"]
+            row["start_log"] = f"{by_cb[cb]['start_log']};retry:{row['start_log']}"
             if sol is not None:
                 solved[cb], by_cb[cb] = sol, row
             else:
                 by_cb[cb]["starts_tried"] = row["starts_tried"]
                 by_cb[cb]["wall_time_s"] = row["wall_time_s"]
+                by_cb[cb]["start_log"] = row["start_log"]
         rows += list(by_cb.values())
     if cond.category == "S" and name == "S" and (bounds is None or "lower" in bounds):
         rows += [_defined_lower(model.p, cb, name, ocps["liftoff_t0"].start_state,

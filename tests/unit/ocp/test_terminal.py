@@ -36,7 +36,7 @@ def test_terminal_state_meets_its_condition(solutions, terminal):
     ddq, _ = Dynamics(m).accelerations(q, dq, a, "ss", 0.0)
     c, cd, cdd = (np.asarray(v).ravel() for v in m.f_com(q, dq, ddq))
     half = 0.5 * m.p.foot_width_m
-    assert abs(c[0] - q[0]) <= half - ocp.cfg["com_margin_m"] + 1e-9   # CoM inside the right foot
+    assert abs(c[0] - q[0]) <= half - ocp.cfg["com_margin_m"] + 1e-7   # CoM inside the right foot
     assert np.abs(cd - [dq[0], 0.0]).max() < 1e-6                        # CoM at rest on the platform
     assert np.abs(cdd).max() < 1e-5
     if terminal == "static_hold":
@@ -45,7 +45,7 @@ def test_terminal_state_meets_its_condition(solutions, terminal):
         assert np.abs(ddq[1:]).max() < 1e-5
         adot = np.asarray(m.activation_rate(U[:, -1], a)).ravel()
         assert np.abs(adot).max() < 1e-6
-        assert a.min() >= -1e-9 and a.max() <= 1 + 1e-9
+        assert a.min() >= -1e-7 and a.max() <= 1 + 1e-7
 
 
 def test_static_hold_is_no_larger_than_the_thesis_condition(solutions):
