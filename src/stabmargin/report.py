@@ -46,6 +46,10 @@ ARTEFACTS = {
                            "Every FSR point: boundary ċ/ω0 (m, negative = rightward) and Hof's, solver status, "
                            "iterations, objective, constraint violation, wall time, starts; failed points are "
                            "marked failed and left out of the continuous FSR."),
+    "fsr/fsr_start_states.csv": ("study2", "FSR boundaries under each start-state rule",
+                                 "Boundary ċ/ω0 (cm) of every point under the free, lift_only and "
+                                 "foot_at_rest rules beside Hof's, with each solve's status; S′ and "
+                                 "S″ start in single support, where no rule applies."),
     "lateral/figure_fsr_start_states.svg": ("study2", "FSR under each start-state rule",
                                             "Upper boundaries of S, Pmid and Ppeak under the free, "
                                             "lift_only and foot_at_rest rules beside Hof's; × marks a "

@@ -104,13 +104,16 @@ def test_reduced_main_job_end_to_end(reduced_run):
         assert set(mine["condition"]) == {"S", "S_left", "S_right", "Pmid", "Ppeak"}
     single = points[points["condition"].isin(["S_left", "S_right"])]
     assert single.groupby(["condition", "bound", "cbar"])["boundary_m"].nunique(dropna=False).max() == 1
+    by_rule = pd.read_csv(results / "fsr/fsr_start_states.csv")
+    assert {"hof_cm", "free_cm", "lift_only_cm", "foot_at_rest_cm"} <= set(by_rule.columns)
+    assert len(by_rule) == len(points) // 3
     continuous = pd.read_csv(results / "fsr/fsr_continuous.csv")
     assert list(dict.fromkeys(continuous["start_state"])) == rules
     sensitivity = pd.read_csv(results / "lateral/table_6_3_start_states.csv")
     assert {f"mos_cm_{r}" for r in rules} <= set(sensitivity.columns)
     assert (pd.read_csv(results / "lateral/mos.csv")["start_state"] == "free").all()
     converged = points[points["status"] == "Solve_Succeeded"]
-    assert (converged["max_violation"] < 1e-6).all()
+    assert (converged["max_violation"] < 1e-6).all() and (converged["defect_max"] < 1e-6).all()
     mos = pd.read_csv(results / "lateral/mos.csv")
     assert set(mos["event"]) == {"P1", "P2", "quiet"}
     hof = mos[mos["fsr_model"] == "Hof"]
@@ -119,6 +122,7 @@ def test_reduced_main_job_end_to_end(reduced_run):
     assert "These data are simulated" in index and "Table 4.3" in index
     assert "Feasible stability regions beside Hof" in index and "Table 6.3" in index
     assert "Start-state rule" in index and "Table 6.3 under each start-state rule" in index
+    assert "FSR boundaries under each start-state rule" in index and "joint_velocity_max_rad_s" in index
     fsr_recordings = sorted((results / "reports/recordings/fsr").glob("*.rrd"))
     # one recording per solution: S'/S'' rows repeat under every rule but are solved once
     is_single = converged["condition"].isin(["S_left", "S_right"])

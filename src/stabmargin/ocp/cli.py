@@ -22,7 +22,7 @@ from .collocation import START_STATES
 COLUMNS = ["condition", "category", "start_state", "terminal", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
            "status", "success", "iterations", "objective", "max_violation", "defect_max",
            "wall_time_s", "winning_start", "starts_tried", "starts_converged", "converged_starts", "start_log",
-           "rel_velocity_m_s", "tf_s", "t_switch_s", "note"]
+           "rel_velocity_m_s", "tf_s", "t_switch_s", "worst_constraint", "note"]
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -164,7 +164,23 @@ def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
         tables.append(cdf)
     cdf = pd.concat(tables, ignore_index=True)
     cdf.to_csv(out / "fsr_continuous.csv", index=False)
+    start_state_comparison(df).to_csv(out / "fsr_start_states.csv", index=False)
     return df, cdf
+
+
+def start_state_comparison(points: pd.DataFrame) -> pd.DataFrame:
+    """Every FSR point's boundary (ċ/ω0, cm) under each start-state rule beside Hof's, one row
+    per condition × bound × c̄ (S'/S'' start in single support: the same under every rule);
+    a failed point is blank, its status beside it."""
+    rules = list(dict.fromkeys(points["start_state"]))
+    keys = ["condition", "bound", "cbar"]
+    base = points.drop_duplicates(keys)[keys + ["hof_boundary_m"]].copy()
+    base["hof_cm"] = 100 * base.pop("hof_boundary_m")
+    for rule in rules:
+        part = points[points["start_state"] == rule].set_index(keys)
+        base = base.join(100 * part["boundary_m"].rename(f"{rule}_cm"), on=keys)
+        base = base.join(part["status"].rename(f"{rule}_status"), on=keys)
+    return base.sort_values(keys).reset_index(drop=True)
 
 
 def run(args) -> int:

@@ -148,6 +148,10 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
                start_log=";".join(f"{s.start}:{s.iterations}:{'ok' if s.success else 'failed'}:"
                                   f"{s.wall_time_s:.2f}" for s in sols),
                wall_time_s=time.perf_counter() - t0)
+    if not best.success:  # which constraint the least-violating start could not meet
+        viol = best.ocp.violations(best.w, np.concatenate([q_ref, [beta]]))
+        label = max(viol, key=viol.get) if viol else ""
+        row["worst_constraint"] = f"{label} ({viol[label]:.2e})" if label else ""
     if main.cond.initial_contact == "ss":
         row["t_switch_s"] = np.nan
     # progress of a long FSR run, one line per point (the job's log; `tail -f` it)
@@ -319,16 +323,17 @@ def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
                    conditions=("S", "Pmid", "Ppeak")) -> dict[str, np.ndarray]:
     """Cubic spline of each condition's upper boundary over cbar in [0, 1] (and Hof's).
 
-    Failed points are left out with a warning; with fewer than 4 points the spline degrades to
-    quadratic/linear interpolation (also warned), with fewer than 2 the column is NaN, and
-    outside the range of converged cbar the column is NaN (no extrapolation).
+    Failed points are left out with a warning and never bridged: the curve is NaN between the
+    converged neighbours of a failed interior point, and outside the range of converged cbar
+    (no extrapolation). With fewer than 4 points the spline degrades to quadratic/linear
+    interpolation (also warned), with fewer than 2 the column is NaN.
     """
     grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 10)
     out = {"cbar": grid, "Hof": hof_boundary(grid, l_b_m)}
     for c in conditions:
         pts = [r for r in rows if r["condition"] == c and r["bound"] == "upper"
                and 0 <= r["cbar"] <= 1]
-        bad = [r["cbar"] for r in pts if not r.get("success")]
+        bad = sorted(r["cbar"] for r in pts if not r.get("success"))
         if bad:
             warnings.warn(f"continuous FSR {c}: failed points left out at cbar={bad}")
         ok = sorted((r["cbar"], r["boundary_m"]) for r in pts if r.get("success"))
@@ -346,4 +351,11 @@ def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
         if len(x) and (x.min() > 0 or x.max() < 1):  # never extrapolate over failed ends
             warnings.warn(f"continuous FSR {c}: NaN outside converged cbar [{x.min()}, {x.max()}]")
             out[c] = np.where((grid >= x.min() - 1e-12) & (grid <= x.max() + 1e-12), out[c], np.nan)
+        for cb in bad:  # never bridge a failed interior point
+            below, above = x[x < cb], x[x > cb]
+            if len(below) and len(above):
+                warnings.warn(f"continuous FSR {c}: NaN between cbar {below.max()} and "
+                              f"{above.min()} (failed point at {cb})")
+                gap = (grid > below.max() + 1e-12) & (grid < above.min() - 1e-12)
+                out[c] = np.where(gap, np.nan, out[c])
     return out

@@ -78,16 +78,21 @@ def test_continuous_fsr_leaves_out_failed_points():
     cb = [0.0, 0.25, 0.5, 0.75, 1.0]
     rows = [dict(condition="S", bound="upper", cbar=c, boundary_m=-0.5 * c - 0.02, success=True)
             for c in cb]
-    rows[2].update(success=False, boundary_m=99.0)   # a failed point with garbage must not leak
-    with pytest.warns(UserWarning, match="failed points left out"):
-        out = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
+    out = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
     assert len(out["cbar"]) == 101 and out["cbar"][-1] == pytest.approx(1.0)
     assert np.allclose(out["S"], -0.5 * out["cbar"] - 0.02, atol=1e-12)   # linear data, exact
     assert np.allclose(out["Hof"], -out["cbar"] * 0.443)
+    rows[2].update(success=False, boundary_m=99.0)   # a failed point with garbage must not leak
+    with pytest.warns(UserWarning, match="failed points left out"):
+        out = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
+    gap = (out["cbar"] > 0.25 + 1e-9) & (out["cbar"] < 0.75 - 1e-9)
+    assert np.isnan(out["S"][gap]).all()       # never bridged across the failed point
+    assert np.allclose(out["S"][~gap], -0.5 * out["cbar"][~gap] - 0.02, atol=1e-12)
     rows[0].update(success=False)   # a failed end point: no extrapolation below cbar = 0.25
     with pytest.warns(UserWarning, match="NaN outside converged"):
         out = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
-    assert np.isnan(out["S"][:25]).all() and np.isfinite(out["S"][25:]).all()
+    assert np.isnan(out["S"][:25]).all() and np.isfinite(out["S"][25]) and \
+        np.isnan(out["S"][26:75]).all() and np.isfinite(out["S"][75:]).all()
 
 
 def test_resample_trial_to_mesh():
@@ -106,6 +111,9 @@ def test_failed_point_is_marked_and_excluded(params):
     rows = solve_condition("S_right", cfg, cbars=[1.0], bounds=["upper"], n_starts=1)
     assert len(rows) == 1 and not rows[0]["success"]
     assert np.isnan(rows[0]["boundary_m"]) and rows[0]["winning_start"] == ""
+    # the constraint the least-violating start could not meet, with its violation
+    label, value = rows[0]["worst_constraint"].split(" (")
+    assert label and float(value.rstrip(")")) == pytest.approx(rows[0]["max_violation"], rel=1e-2)
 
 
 def test_cli_solve_batch_and_combine(tmp_path):
