@@ -70,8 +70,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     r.add_argument("--out-dir", required=True,
                    help="writes batches/all.csv, fsr_points.csv and fsr_continuous.csv here")
     r.add_argument("--workers", type=int, default=None,
-                   help="processes; the seven warm-start chains (S, Pmid, Ppeak, each boundary of "
-                        "S_left and S_right) are handed out longest first (default fsr.workers)")
+                   help="processes; the warm-start chains (S, Pmid, Ppeak under each start-state "
+                        "rule, each boundary of S_left and S_right) are handed out longest first "
+                        "(default fsr.workers)")
     r.add_argument("--starts", type=int, default=None, help="starts per point (config default)")
     r.add_argument("--conditions", default=None, help="comma-separated subset of the conditions")
     r.add_argument("--start-states", default=None,
