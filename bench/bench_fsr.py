@@ -56,8 +56,8 @@ def bench_fsr(cfg, starts, workers, rules, target_s=None, out_dir=None):
     t_failed = sum(float(r.get("wall_time_s", 0)) for r in nlp if not r.get("success"))
     its, t_its = iteration_cost(nlp)
     target = f" (target < {target_s:g} s)" if target_s else ""
-    print(f"[fsr {'+'.join(rules)}] {len(nlp)} NLP points (27 per rule, S'/S'' shared: "
-          f"{len(fsr_tasks(cfg))} for one rule), {solves} solves, {ok} converged, "
+    print(f"[fsr {'+'.join(rules)}] {len(nlp)} NLP points ({len(fsr_tasks(cfg))} per rule; "
+          f"S'/S'' solved once for all rules), {solves} solves, {ok} converged, "
           f"wall {wall:.1f} s on {workers} workers{target}; solver time in converged points "
           f"{t_ok:.0f} s, in failed points {t_failed:.0f} s; {its} IPOPT iterations at "
           f"{1000 * t_its / max(its, 1):.1f} ms each (measured in this run, {workers} workers busy)")
