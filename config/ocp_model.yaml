@@ -157,5 +157,9 @@ fsr:
   starts_per_point: 3        # solves per point, both structures (a) and (b) counted
   sweep_seed_cbar: 1.0       # warm-start sweep starts here and moves away (then a retry pass)
   continuous_step: 0.01
+  # Continuous FSR through the converged points: pchip (shape-preserving piecewise-cubic
+  # Hermite; a not-a-knot cubic through 4-5 points can overshoot between them) or cubic (the
+  # thesis' cubic spline). Never across a failed point, never extrapolated.
+  continuous_interpolant: pchip
   workers: 2
   seed: 0

@@ -176,6 +176,9 @@ def fsr_choices(ocp: dict) -> list[tuple[str, str]]:
         ("left-foot CoP kept inside the foot in double support",
          f"left_foot_cop_in_ds = {o.get('left_foot_cop_in_ds', True)}"),
         ("initial activations", f"initial_activation = {o.get('initial_activation', 'free')}"),
+        ("continuous FSR through the converged points (the thesis: a cubic spline); never across "
+         "a failed point or beyond the converged c̄",
+         f"continuous_interpolant = {f.get('continuous_interpolant', 'pchip')}"),
         ("trunk CoM height", f"hat_com_mode = {ocp.get('hat_com_mode', 'match_com_height')}"),
     ]
 

@@ -156,7 +156,8 @@ def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
             r["success"] = str(r["success"]).lower() == "true"
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            cont = continuous_fsr(rows, l_b, cfg["fsr"]["continuous_step"])
+            cont = continuous_fsr(rows, l_b, cfg["fsr"]["continuous_step"],
+                                  interpolant=cfg["fsr"].get("continuous_interpolant", "pchip"))
         for w in caught:
             print(f"warning ({rule}): {w.message}", file=sys.stderr)
         cdf = pd.DataFrame({k: v for k, v in cont.items()})

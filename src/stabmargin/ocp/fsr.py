@@ -15,7 +15,7 @@ import time
 import warnings
 
 import numpy as np
-from scipy.interpolate import CubicSpline, interp1d
+from scipy.interpolate import CubicSpline, PchipInterpolator, interp1d
 
 from . import guesses as G
 from .collocation import START_STATES, CollocationOCP
@@ -319,15 +319,23 @@ def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=
                                        r["cbar"]))
 
 
+INTERPOLANTS = ("pchip", "cubic")
+
+
 def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
-                   conditions=("S", "Pmid", "Ppeak")) -> dict[str, np.ndarray]:
-    """Cubic spline of each condition's upper boundary over cbar in [0, 1] (and Hof's).
+                   conditions=("S", "Pmid", "Ppeak"),
+                   interpolant: str = "pchip") -> dict[str, np.ndarray]:
+    """Each condition's upper boundary over cbar in [0, 1] (and Hof's), by ``interpolant``:
+    ``pchip`` (default; shape-preserving piecewise-cubic Hermite: no overshoot between the 4-5
+    points, monotone data stay monotone) or ``cubic`` (the thesis' cubic spline, not-a-knot).
 
     Failed points are left out with a warning and never bridged: the curve is NaN between the
     converged neighbours of a failed interior point, and outside the range of converged cbar
-    (no extrapolation). With fewer than 4 points the spline degrades to quadratic/linear
-    interpolation (also warned), with fewer than 2 the column is NaN.
+    (no extrapolation). With fewer than 4 points the cubic spline degrades to quadratic/linear
+    interpolation (warned; PCHIP needs 2), with fewer than 2 the column is NaN.
     """
+    if interpolant not in INTERPOLANTS:
+        raise ValueError(f"continuous FSR interpolant {interpolant!r}: expected one of {INTERPOLANTS}")
     grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 10)
     out = {"cbar": grid, "Hof": hof_boundary(grid, l_b_m)}
     for c in conditions:
@@ -339,7 +347,9 @@ def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
         ok = sorted((r["cbar"], r["boundary_m"]) for r in pts if r.get("success"))
         x = np.array([a for a, _ in ok])
         y = np.array([b for _, b in ok])
-        if len(x) >= 4:
+        if len(x) >= 2 and interpolant == "pchip":
+            out[c] = PchipInterpolator(x, y, extrapolate=False)(grid)
+        elif len(x) >= 4:
             out[c] = CubicSpline(x, y)(grid)
         elif len(x) >= 2:
             warnings.warn(f"continuous FSR {c}: only {len(x)} points, lower-order interpolation")

@@ -95,6 +95,28 @@ def test_continuous_fsr_leaves_out_failed_points():
         np.isnan(out["S"][26:75]).all() and np.isfinite(out["S"][75:]).all()
 
 
+def test_continuous_fsr_is_shape_preserving():
+    """Monotone boundary points with a kink: PCHIP stays monotone and between neighbouring
+    points; the thesis' not-a-knot cubic overshoots (so the check can tell them apart)."""
+    cb = [0.0, 0.25, 0.5, 0.75, 1.0]
+    y = [0.0, -0.01, -0.02, -0.30, -0.31]
+    rows = [dict(condition="S", bound="upper", cbar=c, boundary_m=b, success=True)
+            for c, b in zip(cb, y)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        pchip = continuous_fsr(rows, 0.443, 0.01, conditions=("S",))
+        cubic = continuous_fsr(rows, 0.443, 0.01, conditions=("S",), interpolant="cubic")
+    grid = pchip["cbar"]
+    assert np.all(np.diff(pchip["S"]) <= 1e-15)
+    assert np.allclose(pchip["S"][::25], y, atol=1e-15)
+    for a, b, ya, yb in zip(cb, cb[1:], y, y[1:]):
+        inside = (grid >= a) & (grid <= b)
+        assert pchip["S"][inside].min() >= yb - 1e-15 and pchip["S"][inside].max() <= ya + 1e-15
+    assert cubic["S"].max() > 1e-3 or np.any(np.diff(cubic["S"]) > 1e-4)   # overshoot
+    with pytest.raises(ValueError, match="interpolant 'akima'"):
+        continuous_fsr(rows, 0.443, interpolant="akima")
+
+
 def test_resample_trial_to_mesh():
     t = np.linspace(0, 3.0, 301)
     y = np.column_stack([np.sin(t), t ** 2])
