@@ -40,12 +40,12 @@ def iteration_cost(rows) -> tuple[int, float]:
 
 
 def bench_fsr(cfg, starts, workers, rules, target_s=None, out_dir=None):
-    from stabmargin.ocp.fsr import fsr_tasks, run_fsr
+    from stabmargin.fsr.sweep import fsr_tasks, run_fsr
     t0 = time.perf_counter()
     rows = run_fsr(cfg, workers=workers, n_starts=starts, start_states=list(rules))
     wall = time.perf_counter() - t0
     if out_dir:  # keep the table the timing was measured on
-        from stabmargin.ocp.cli import combine, write_rows
+        from stabmargin.fsr.cli import combine, write_rows
         name = "_".join(rules)
         write_rows(rows, Path(out_dir) / name / "batches" / "bench.csv")
         combine([Path(out_dir) / name / "batches" / "bench.csv"], Path(out_dir) / name, cfg)
@@ -104,10 +104,10 @@ def _finite_difference_ipopt(ocp, max_iter, cap_s):
 
 def bench_baseline(cfg, cap_s, condition="S_right", cbar=1.0):
     """IPOPT exact vs IPOPT finite differences vs SLSQP finite differences on one NLP."""
-    from stabmargin.ocp import guesses as G
-    from stabmargin.ocp.collocation import CollocationOCP
-    from stabmargin.ocp.conditions import make_condition
-    from stabmargin.ocp.model import Model, params_from_dict
+    from stabmargin.fsr import guesses as G
+    from stabmargin.fsr.collocation import CollocationOCP
+    from stabmargin.fsr.conditions import make_condition
+    from stabmargin.fsr.model import Model, params_from_dict
     model = Model(params_from_dict(cfg))
     ocp = CollocationOCP(model, make_condition(condition, cfg), cfg["ocp"])
     q_ref = G.reference_configuration(model, cbar, ocp.cond.initial_contact)
@@ -196,7 +196,7 @@ def main(argv=None):
     ap.add_argument("--fsr-out-dir", default="bench/results/fsr")
     a = ap.parse_args(argv)
     import yaml
-    from stabmargin.ocp.model import read_model_config
+    from stabmargin.fsr.model import read_model_config
     overrides = {k: yaml.safe_load(v) for k, v in (o.split("=", 1) for o in a.override)}
     cfg = read_model_config(a.config, overrides)
     res = {}

@@ -1,6 +1,6 @@
 # Six-body frontal-plane counterbalance model of Study 2 (Inkol 2018, Table 6.1, App. 9.2-9.3;
 # spec study2-lateral-fsr.md) and the settings of the FSR optimal control problems.
-# SI units throughout. Segment properties are DERIVED in code (stabmargin.ocp.model.derive_segments)
+# SI units throughout. Segment properties are DERIVED in code (stabmargin.fsr.model.derive_segments)
 # from the Winter fractions below, so a user edits fractions, not numbers that could drift apart.
 # The derived values for H = 1.80 m, m_B = 75 kg are quoted in comments for the reader.
 name: inkol2018_counterbalance_1p80m_75kg
@@ -60,7 +60,7 @@ joints:
     # anthropometry (that needs 126.6 N m = 1.69 N m/kg: HAT 85.8 + left leg 37.1 + foot 3.7),
     # but a static single stance within every range of motion and torque limit exists, e.g. the
     # stance leg everted 0.22 rad with the hip line tilted 0.13 rad, every joint >= 0.1 rad
-    # inside its range (tests/unit/ocp/test_static_stance.py). (The least-activation stance that the initial guesses aim at leans to the hip
+    # inside its range (tests/unit/fsr/test_static_stance.py). (The least-activation stance that the initial guesses aim at leans to the hip
     # limits only because leaning further costs less activation.) What makes small cbar fail is
     # the start-state rule foot_at_rest (fsr.start_state), not the hip strength.
     range_rad: {positive: 0.71, negative: 0.45}               # abduction, adduction

@@ -132,7 +132,7 @@ def _plugins():
     """Subcommands registered by the stage modules (each imports its heavy dependencies lazily)."""
     from .cohort.cli import add_parser as cohort
     from .lateral_cli import add_parser as lateral
-    from .ocp.cli import add_parser as fsr
+    from .fsr.cli import add_parser as fsr
     from .study1_cli import add_parser as statistics
 
     return [cohort, statistics, fsr, lateral]

@@ -15,6 +15,8 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
+from .fsr.hof import hof_boundary  # the one definition, shared with the FSR stage
+
 #: Which FSR models are evaluated at each event (thesis chapter 6).
 EVENT_MODELS = {"P1": ["Hof", "S", "Pmid"], "P2": ["Hof", "S", "Ppeak"], "quiet": ["Hof", "S"]}
 
@@ -25,11 +27,6 @@ def normalised_com(com_y_m, right_edge_y_m, left_edge_y_m):
     return (np.asarray(com_y_m) - right_edge_y_m) / width, width
 
 
-def hof_boundary(c_bar, l_b_m):
-    """Hof's FSR: ċ_max/ω0 = −c̄·ℓ_B (m): the xCoM may just reach the right boundary."""
-    return -np.asarray(c_bar) * l_b_m
-
-
 def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
     """Boundary (m, for a BoS width ℓ_B) as a function ``f(c_bar, l_b_m)`` from a continuous FSR.
 
@@ -38,7 +35,7 @@ def boundary_function(fsr: pd.DataFrame, condition: str) -> Callable:
     it is never extrapolated from points that failed.
     """
     if condition == "Hof":
-        return hof_boundary
+        return lambda c_bar, l_b_m: hof_boundary(c_bar, l_b_m, "upper")
     rows = fsr[fsr["condition"] == condition].sort_values("c_bar")
     if rows.empty:
         raise ValueError(f"continuous FSR has no condition '{condition}' "

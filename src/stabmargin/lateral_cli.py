@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 
 from . import lateral
-from .ocp.collocation import START_STATES
+from .fsr.rules import START_STATES
 
 STRATEGY_COLOURS = {"fBoS": "#1f77b4", "dBoS": "#d62728", "quiet": "#2ca02c"}
 MODEL_STYLES = {"Hof": ("k", "--"), "S": ("#1f77b4", "-"), "Pmid": ("#ff7f0e", "-"), "Ppeak": ("#9467bd", "-")}

@@ -26,19 +26,21 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     assert re.search(r"^fsr_solve\s+13$", out, re.M), out
 
 
-def test_fsr_jobs_are_the_packages_warm_start_chains(root):
-    """fsr.smk spells out the chains of stabmargin.ocp.fsr.fsr_chains; they must not drift."""
-    from stabmargin.ocp.fsr import fsr_chains, starts_on_both_feet
-    from stabmargin.ocp.model import load_params
+def test_fsr_jobs_are_the_packages_warm_start_chains(workdir):
+    """One fsr_solve job per chain of stabmargin.fsr.sweep.fsr_chains, the double-support ones
+    once per start-state rule, the single-support ones (S', S'') once."""
+    from stabmargin.fsr.model import load_params
+    from stabmargin.fsr.sweep import fsr_chains, starts_on_both_feet
     cfg = load_params().raw
-    smk = (root / "workflow/rules/fsr.smk").read_text()
-    single = re.findall(r'^    "\w+": \("(\w+)", "--bound (\w+)"\),$', smk, re.M)
-    double = re.search(r'for c in \(([^)]*)\) for rule in START_STATES', smk).group(1)
-    double = re.findall(r'"(\w+)"', double)
-    chains = fsr_chains(cfg)
-    assert sorted(single) == sorted((c, b[0]) for c, b in chains if not starts_on_both_feet(c, cfg))
-    assert sorted(double) == sorted(c for c, b in chains if starts_on_both_feet(c, cfg))
-    assert all(b is None for c, b in chains if c in double) and len(single) + len(double) == 7
+    out = snakemake(workdir, "-n", "--configfile", "config/config.yaml").stdout
+    jobs = set(re.findall(r"wildcards: chain=(\S+)", out))
+    expected = set()
+    for c, bounds in fsr_chains(cfg):
+        if starts_on_both_feet(c, cfg):
+            expected |= {f"{c}.{rule}" for rule in ("free", "lift_only", "foot_at_rest")}
+        else:
+            expected.add(f"{c}_{bounds[0]}")
+    assert jobs == expected and len(jobs) == 13
 
 
 def test_plugin_gait_example_end_to_end(pig_run):

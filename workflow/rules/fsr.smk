@@ -4,16 +4,21 @@
 # solved under every start-state rule of fsr.start_states; S' and S'' start in single support, so
 # no rule applies and they are solved once. Solutions are cached in results/fsr/: later stages
 # read the CSVs and never recompute them.
-# The same split as stabmargin.ocp.fsr.fsr_chains (which `fsr run` schedules), spelled out here
-# because job names must be known when the workflow is parsed.
+# The chains come from the package (stabmargin.fsr.sweep.fsr_chains, the same split that
+# `fsr run` schedules) for the run's resolved model file, so the two cannot drift apart.
+from stabmargin.fsr.model import read_model_config
+from stabmargin.fsr.sweep import fsr_chains, starts_on_both_feet
+
 START_STATES = config["fsr"]["start_states"]
-FSR_CHAINS = {  # job -> (condition, options of `fsr solve`)
-    **{f"{c}.{rule}": (c, f"--start-state {rule}") for c in ("S", "Pmid", "Ppeak") for rule in START_STATES},
-    "S_left_upper": ("S_left", "--bound upper"),
-    "S_left_lower": ("S_left", "--bound lower"),
-    "S_right_upper": ("S_right", "--bound upper"),
-    "S_right_lower": ("S_right", "--bound lower"),
-}
+_MODEL = read_model_config(config["fsr"]["model"], config["fsr"]["overrides"])
+FSR_CHAINS = {}  # job -> (condition, options of `fsr solve`)
+for _condition, _bounds in fsr_chains(_MODEL):
+    if starts_on_both_feet(_condition, _MODEL):
+        FSR_CHAINS.update({f"{_condition}.{rule}": (_condition, f"--start-state {rule}") for rule in START_STATES})
+    elif _bounds:
+        FSR_CHAINS[f"{_condition}_{_bounds[0]}"] = (_condition, f"--bound {_bounds[0]}")
+    else:
+        FSR_CHAINS[_condition] = (_condition, "")
 
 
 # Optional counterbalance trial as the first initial guess of every point (as in the thesis).

@@ -3,10 +3,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.ocp.cli import save_solutions
-from stabmargin.ocp.fsr import solve_condition
-from stabmargin.ocp.model import Model, load_params
-from stabmargin.ocp.recordings import record_solutions, solution_arrays
+from stabmargin.fsr.cli import save_solutions
+from stabmargin.fsr.sweep import solve_condition
+from stabmargin.fsr.model import Model, load_params
+from stabmargin.fsr.recordings import record_solutions, solution_arrays
 from stabmargin.recording import verify_rrd
 
 

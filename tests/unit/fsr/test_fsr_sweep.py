@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.ocp import cli
-from stabmargin.ocp.fsr import (continuous_fsr, fsr_chains, fsr_tasks, hof_boundary,
+from stabmargin.fsr import cli
+from stabmargin.fsr.sweep import (continuous_fsr, fsr_chains, fsr_tasks, hof_boundary,
                                 plan_starts, run_fsr, solve_condition)
-from stabmargin.ocp.guesses import resample_to_mesh
-from stabmargin.ocp.model import load_params
+from stabmargin.fsr.guesses import resample_to_mesh
+from stabmargin.fsr.model import load_params
 
 
 @pytest.fixture(scope="module")
@@ -164,8 +164,8 @@ def test_cli_solve_batch_and_combine(tmp_path):
 
 @pytest.mark.parametrize("cbar, contact", [(0.25, "ds"), (1.0, "ds"), (1.25, "ss")])
 def test_reference_configuration(params, cbar, contact):
-    from stabmargin.ocp.guesses import reference_configuration
-    from stabmargin.ocp.model import Model, relative_angles
+    from stabmargin.fsr.guesses import reference_configuration
+    from stabmargin.fsr.model import Model, relative_angles
     m = Model(params)
     q = reference_configuration(m, cbar, contact)
     c = np.asarray(m.f_com(q, np.zeros(5), np.zeros(5))[0]).ravel()
@@ -182,7 +182,7 @@ def test_reference_configuration(params, cbar, contact):
 
 def test_left_stance_beyond_rom_is_reported(params):
     """In double support the left ankle's eversion range (0.34 rad) caps cbar near 1.07."""
-    from stabmargin.ocp.guesses import reference_configuration
-    from stabmargin.ocp.model import Model
+    from stabmargin.fsr.guesses import reference_configuration
+    from stabmargin.fsr.model import Model
     with pytest.raises(RuntimeError, match="no reference configuration"):
         reference_configuration(Model(params), 1.25, "ds")

@@ -10,11 +10,11 @@ c̄ → 1 − c̄, lateral velocities → −velocities, so the upper boundary o
 import numpy as np
 import pytest
 
-from stabmargin.ocp import guesses as G
-from stabmargin.ocp.collocation import CollocationOCP
-from stabmargin.ocp.conditions import make_condition
-from stabmargin.ocp.fsr import _run_start
-from stabmargin.ocp.model import Model, load_params
+from stabmargin.fsr import guesses as G
+from stabmargin.fsr.collocation import CollocationOCP
+from stabmargin.fsr.conditions import make_condition
+from stabmargin.fsr.sweep import _run_start
+from stabmargin.fsr.model import Model, load_params
 
 
 def mirror_q(q):

@@ -18,9 +18,11 @@ import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator, interp1d
 
 from . import guesses as G
-from .collocation import START_STATES, CollocationOCP
+from .collocation import CollocationOCP
 from .conditions import make_condition
+from .hof import hof_boundary
 from .model import Model, params_from_dict
+from .rules import START_STATES
 from .verify import explicit_defects
 
 CONDITIONS = ("S", "S_left", "S_right", "Pmid", "Ppeak")
@@ -42,12 +44,6 @@ def fsr_tasks(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, float, str]]:
             grid = f["cbar_S"] if c == "S" else f["cbar_perturbation"]
             tasks += [(c, cb, "upper") for cb in grid]
     return tasks
-
-
-def hof_boundary(cbar, l_b_m: float, bound: str = "upper"):
-    """Hof (2005) FSR: the xCoM just reaches the right (upper) or left (lower) BoS boundary, m."""
-    cbar = np.asarray(cbar, float)
-    return -cbar * l_b_m if bound == "upper" else (1.0 - cbar) * l_b_m
 
 
 def _guess(ocp, name, q_ref, trial):

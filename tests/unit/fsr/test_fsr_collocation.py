@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from stabmargin.ocp import guesses as G
-from stabmargin.ocp.collocation import CollocationOCP
-from stabmargin.ocp.conditions import make_condition
-from stabmargin.ocp.model import Model, load_params
-from stabmargin.ocp.verify import explicit_defects, local_resimulation_error, resimulate
+from stabmargin.fsr import guesses as G
+from stabmargin.fsr.collocation import CollocationOCP
+from stabmargin.fsr.conditions import make_condition
+from stabmargin.fsr.model import Model, load_params
+from stabmargin.fsr.verify import explicit_defects, local_resimulation_error, resimulate
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +74,7 @@ def test_failure_is_reported_not_used(solved):
 
 def test_joint_coordinates_round_trip_and_bound_the_ranges_of_motion(solved):
     """Stored X rows are the model's joint angles/rates; the solution respects ROM and vmax."""
-    from stabmargin.ocp.model import relative_angles, relative_rates
+    from stabmargin.fsr.model import relative_angles, relative_rates
     m, ocp, _, sol = solved
     V = ocp.unpack(sol.w)
     assert np.abs(ocp.pack(V) - sol.w).max() < 1e-12

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .collocation import START_STATES
+from .rules import START_STATES
 
 COLUMNS = ["condition", "category", "start_state", "terminal", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
            "status", "success", "iterations", "objective", "max_violation", "defect_max",
@@ -138,7 +138,7 @@ def per_rule_points(df: pd.DataFrame, default_rule: str) -> pd.DataFrame:
 def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Concatenate batch CSVs into ``fsr_points.csv`` and write ``fsr_continuous.csv``, both with
     one complete table per start-state rule found in the batches (column ``start_state``)."""
-    from .fsr import continuous_fsr, start_state
+    from .sweep import continuous_fsr, start_state
     df = pd.concat([pd.read_csv(p) for p in inputs], ignore_index=True)
     if "start_state" not in df:
         raise ValueError(f"{inputs[0]}: batch without a start_state column (written by an older "
@@ -187,7 +187,7 @@ def start_state_comparison(points: pd.DataFrame) -> pd.DataFrame:
 
 def run(args) -> int:
     """Execute the parsed ``fsr`` command; returns a process exit code."""
-    from .fsr import CONDITIONS, fsr_tasks, run_fsr, solve_condition, with_start_state
+    from .sweep import CONDITIONS, fsr_tasks, run_fsr, solve_condition, with_start_state
     cfg = _cfg(args)
     cmd = args.fsr_command
     if cmd == "trial-guess":

@@ -3,11 +3,11 @@ platform's at tf) and static_hold (a posture the activations can hold)."""
 import numpy as np
 import pytest
 
-from stabmargin.ocp import guesses as G
-from stabmargin.ocp.collocation import TERMINALS, CollocationOCP
-from stabmargin.ocp.conditions import make_condition
-from stabmargin.ocp.fsr import _run_start
-from stabmargin.ocp.model import Dynamics, Model, load_params
+from stabmargin.fsr import guesses as G
+from stabmargin.fsr.collocation import TERMINALS, CollocationOCP
+from stabmargin.fsr.conditions import make_condition
+from stabmargin.fsr.sweep import _run_start
+from stabmargin.fsr.model import Dynamics, Model, load_params
 
 
 @pytest.fixture(scope="module")

@@ -3,11 +3,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.ocp import guesses as G
-from stabmargin.ocp.collocation import CollocationOCP
-from stabmargin.ocp.conditions import make_condition
-from stabmargin.ocp.model import UPRIGHT, Model, load_params
-from stabmargin.ocp.trial_guess import (model_coordinates, read_trial_coordinates, trial_guess,
+from stabmargin.fsr import guesses as G
+from stabmargin.fsr.collocation import CollocationOCP
+from stabmargin.fsr.conditions import make_condition
+from stabmargin.fsr.model import UPRIGHT, Model, load_params
+from stabmargin.fsr.trial_guess import (model_coordinates, read_trial_coordinates, trial_guess,
                                         write_trial_coordinates)
 
 

@@ -3,11 +3,11 @@ what the solutions do there."""
 import numpy as np
 import pytest
 
-from stabmargin.ocp import guesses as G
-from stabmargin.ocp.collocation import START_STATES, CollocationOCP
-from stabmargin.ocp.conditions import make_condition
-from stabmargin.ocp.fsr import _run_start
-from stabmargin.ocp.model import Model, load_params
+from stabmargin.fsr import guesses as G
+from stabmargin.fsr.collocation import START_STATES, CollocationOCP
+from stabmargin.fsr.conditions import make_condition
+from stabmargin.fsr.sweep import _run_start
+from stabmargin.fsr.model import Model, load_params
 
 INITIAL_VELOCITY_ROWS = {"free": {}, "lift_only": {"v0_no_slide": 1, "v0_edges_up": 2},
                          "foot_at_rest": {"v0_foot_at_rest": 3}}

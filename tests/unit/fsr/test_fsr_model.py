@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from stabmargin.ocp.model import UPRIGHT, Dynamics, Model, load_params
+from stabmargin.fsr.model import UPRIGHT, Dynamics, Model, load_params
 
 
 @pytest.fixture(scope="module")
