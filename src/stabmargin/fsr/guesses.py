@@ -97,35 +97,49 @@ def _right_stance_starts(cbar):
     return out
 
 
+def static_stance(model: Model, rom_margin_rad: float = 1e-3, com_margin_m: float = 0.005,
+                  clearance_m: float = 3e-3, ankle_distance_m: float = 0.21):
+    """A static single stance on the model's stance foot with the least squared activation:
+    gravity balanced by the springs and activations in [0, 1] (torque limits), every joint at
+    least ``rom_margin_rad`` inside its range, the CoM ``com_margin_m`` inside the stance foot,
+    the swing foot ``clearance_m`` up and the ankles ``ankle_distance_m`` apart.
+
+    Returns ``(q (5,), a (8,))``. Raises RuntimeError if IPOPT finds no such posture.
+    """
+    p = model.p
+    q, a = ca.SX.sym("q", 5), ca.SX.sym("a", 8)
+    tau = model.joint_torques(q, ca.SX.zeros(5), a)
+    res = (model.f_G(q) - model.generalised_forces(tau))[1:]
+    P = model.f_points(q)
+    col = {n: P[:, i] for i, n in enumerate(model.point_names)}
+    c = model.f_com(q, ca.SX.zeros(5), ca.SX.zeros(5))[0]
+    d = col["ankle_l"] - col["ankle_r"]
+    g = ca.vertcat(q[0], res, c[0] - model.stance_offset_m, model.joint_angles(q),
+                   col["swing_edge_a"][1], col["swing_edge_b"][1], ca.dot(d, d))
+    half = 0.5 * p.foot_width_m - com_margin_m
+    lbg = np.r_[0, [0] * 4, -half, p.rom_lo + rom_margin_rad, clearance_m, clearance_m,
+                ankle_distance_m ** 2]
+    ubg = np.r_[0, [0] * 4, half, p.rom_hi - rom_margin_rad, np.inf, np.inf, np.inf]
+    solver = ca.nlpsol("stance", "ipopt", {"x": ca.vertcat(q, a), "f": ca.sumsqr(a), "g": g},
+                       {"ipopt": {"print_level": 0}, "print_time": False})
+    r = solver(x0=np.r_[model.upright, [0.3] * 8], lbx=np.r_[[-10] * 5, [0] * 8],
+               ubx=np.r_[[10] * 5, [1] * 8], lbg=lbg, ubg=ubg)
+    if solver.stats()["return_status"] != "Solve_Succeeded":
+        raise RuntimeError(f"no static single stance on the {model.stance} foot")
+    x = np.asarray(r["x"]).ravel()
+    return x[:5], x[5:]
+
+
 def terminal_posture(model: Model, with_activation: bool = False):
-    """Static single stance on the model's stance foot (CoM inside it, swing foot >= 3 mm up),
-    least squared activation; the guesses' target. The hip abductors (96.75 N m) cannot hold a
-    level pelvis on one leg in this model, so the posture leans the trunk over the stance hip.
+    """The guesses' target: ``static_stance`` with its default margins (cached per model). The
+    least-activation stance leans to the hip limits; postures well inside every range exist too
+    (tests/unit/fsr/test_static_stance.py).
 
     Returns ``q`` (5,), or ``(q, a)`` with the static activations (8,) if ``with_activation``.
     """
     key = (id(model), "terminal")
     if key not in _REF_CACHE:
-        p = model.p
-        q, a = ca.SX.sym("q", 5), ca.SX.sym("a", 8)
-        tau = model.joint_torques(q, ca.SX.zeros(5), a)
-        res = (model.f_G(q) - model.generalised_forces(tau))[1:]
-        P = model.f_points(q)
-        col = {n: P[:, i] for i, n in enumerate(model.point_names)}
-        c = model.f_com(q, ca.SX.zeros(5), ca.SX.zeros(5))[0]
-        d = col["ankle_l"] - col["ankle_r"]
-        g = ca.vertcat(q[0], res, c[0] - model.stance_offset_m, model.joint_angles(q),
-                       col["swing_edge_a"][1], col["swing_edge_b"][1], ca.dot(d, d))
-        half = 0.5 * p.foot_width_m - 0.005
-        lbg = np.r_[0, [0] * 4, -half, p.rom_lo + 1e-3, 3e-3, 3e-3, 0.21 ** 2]
-        ubg = np.r_[0, [0] * 4, half, p.rom_hi - 1e-3, np.inf, np.inf, np.inf]
-        solver = ca.nlpsol("stance", "ipopt", {"x": ca.vertcat(q, a), "f": ca.sumsqr(a), "g": g},
-                           {"ipopt": {"print_level": 0}, "print_time": False})
-        r = solver(x0=np.r_[model.upright, [0.3] * 8], lbx=np.r_[[-10] * 5, [0] * 8],
-                   ubx=np.r_[[10] * 5, [1] * 8], lbg=lbg, ubg=ubg)
-        if solver.stats()["return_status"] != "Solve_Succeeded":
-            raise RuntimeError("no static single stance on the right foot")
-        _REF_CACHE[key] = np.asarray(r["x"]).ravel()
+        _REF_CACHE[key] = np.concatenate(static_stance(model))
     x = _REF_CACHE[key]
     return (x[:5].copy(), x[5:].copy()) if with_activation else x[:5].copy()
 
