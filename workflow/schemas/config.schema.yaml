@@ -131,6 +131,7 @@ properties:
     description: Feasible stability regions by direct collocation.
     type: object
     default: {}
+    additionalProperties: false
     properties:
       enabled: {description: Compute the FSR stages., type: boolean, default: true}
       model: {description: Optimal-control model parameter file (YAML)., type: string, default: config/ocp_model.yaml}

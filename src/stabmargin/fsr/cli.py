@@ -22,7 +22,7 @@ from .rules import START_STATES
 COLUMNS = ["condition", "category", "start_state", "terminal", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
            "status", "success", "iterations", "objective", "max_violation", "defect_max",
            "wall_time_s", "winning_start", "starts_tried", "starts_converged", "converged_starts", "start_log",
-           "rel_velocity_m_s", "tf_s", "t_switch_s", "worst_constraint", "note"]
+           "rel_velocity_m_s", "tf_s", "t_switch_s", "worst_constraint", "model_hash", "note"]
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -101,8 +101,8 @@ def write_rows(rows, path) -> pd.DataFrame:
         if col not in df:
             df[col] = pd.NA
     df = df[COLUMNS]
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    df.to_csv(path, index=False)
+    from ..atomic import write_csv_atomic
+    write_csv_atomic(df, path)
     return df
 
 
@@ -138,16 +138,32 @@ def per_rule_points(df: pd.DataFrame, default_rule: str) -> pd.DataFrame:
 def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Concatenate batch CSVs into ``fsr_points.csv`` and write ``fsr_continuous.csv``, both with
     one complete table per start-state rule found in the batches (column ``start_state``)."""
-    from .sweep import continuous_fsr, start_state
-    df = pd.concat([pd.read_csv(p) for p in inputs], ignore_index=True)
-    if "start_state" not in df:
-        raise ValueError(f"{inputs[0]}: batch without a start_state column (written by an older "
-                         "version); solve it again")
-    df = df.drop_duplicates(["condition", "start_state", "cbar", "bound"], keep="last")
+    from .sweep import continuous_fsr, model_hash, start_state
+    parts = []
+    for path in inputs:
+        part = pd.read_csv(path)
+        if part.empty:
+            raise ValueError(f"{path}: empty FSR batch (no point solved); solve it again")
+        for col in ("start_state", "model_hash"):
+            if col not in part:
+                raise ValueError(f"{path}: batch without a {col} column (written by an older "
+                                 "version); solve it again")
+        parts.append(part.assign(_file=str(path)))
+    df = pd.concat(parts, ignore_index=True)
+    # every batch must come from this model file: a batch of another model never replaces a point
+    expected = model_hash(cfg)
+    alien = df[df["model_hash"] != expected]
+    if len(alien):
+        raise ValueError(f"{alien['_file'].iloc[0]}: FSR batch of another model (model_hash "
+                         f"{alien['model_hash'].iloc[0]}, the model file {expected}); solve it "
+                         "again with this model file")
+    dup = df[df.duplicated(["condition", "start_state", "cbar", "bound"], keep=False)]
+    if len(dup):
+        r = dup.iloc[0]
+        raise ValueError(f"{', '.join(sorted(set(dup['_file'])))}: point {r['condition']} "
+                         f"{r['start_state']} c̄={r['cbar']:g} {r['bound']} in more than one batch")
+    df = df.drop(columns="_file")
     df = per_rule_points(df, start_state(cfg))
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    df.to_csv(out / "fsr_points.csv", index=False)
     l_b = float(df["l_B_m"].dropna().iloc[0])
     tables = []
     for rule, part in df.groupby("start_state", sort=False):
@@ -165,8 +181,13 @@ def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
         cdf.insert(2, "l_B_m", l_b)
         tables.append(cdf)
     cdf = pd.concat(tables, ignore_index=True)
-    cdf.to_csv(out / "fsr_continuous.csv", index=False)
-    start_state_comparison(df).to_csv(out / "fsr_start_states.csv", index=False)
+    # everything computed first, then all three renamed into place together
+    from ..atomic import write_all_or_nothing
+    out = Path(out_dir)
+    tables = {"fsr_points.csv": df, "fsr_continuous.csv": cdf,
+              "fsr_start_states.csv": start_state_comparison(df)}
+    write_all_or_nothing({out / name: (lambda tmp, t=t: t.to_csv(tmp, index=False))
+                          for name, t in tables.items()})
     return df, cdf
 
 

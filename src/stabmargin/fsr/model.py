@@ -128,6 +128,13 @@ def read_model_config(path: str | Path | None = None, overrides: dict | None = N
                 break
         if not isinstance(node, dict) or key not in node:
             raise KeyError(f"{path}: override '{dotted}' names no existing parameter")
+        old = node[key]
+        is_number = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)  # noqa: E731
+        if is_number(old) and not (is_number(value) or value is None) or \
+                isinstance(old, bool) and not isinstance(value, bool) or \
+                isinstance(old, list) and not isinstance(value, list):
+            raise ValueError(f"{path}: override '{dotted}' = {value!r} ({type(value).__name__}) "
+                             f"where the model file has {old!r} ({type(old).__name__})")
         node[key] = value
     return cfg
 

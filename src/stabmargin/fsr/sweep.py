@@ -158,6 +158,15 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     return row, ((best.ocp, best.w) if best.success else None)
 
 
+def model_hash(cfg: dict) -> str:
+    """Short SHA-256 of the resolved model file without its start-state rule: batches of one FSR
+    (solved under several rules) share it; a batch of another model does not."""
+    import hashlib
+    rest = json.loads(json.dumps(cfg, default=str))
+    rest.get("fsr", {}).pop("start_state", None)
+    return hashlib.sha256(json.dumps(rest, sort_keys=True).encode()).hexdigest()[:12]
+
+
 def start_state(cfg: dict) -> str:
     """The run's start-state rule (``fsr.start_state``; see collocation.START_STATES)."""
     rule = cfg["fsr"].get("start_state", "free")
@@ -189,10 +198,21 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
     ocps = ocps or build_condition(name, cfg)
     model, cond = ocps["liftoff_t0"].model, ocps["liftoff_t0"].cond
     ds_starts = cfg["ocp"].get("ds_phase_starts", 1) if "ds_phase" in ocps else 0
-    n_starts = n_starts or cfg["fsr"]["starts_per_point"]
+    n_starts = cfg["fsr"]["starts_per_point"] if n_starts is None else n_starts
+    if int(n_starts) < 1:
+        raise ValueError(f"starts per point must be at least 1, got {n_starts}")
+    grid = sorted({t[1] for t in fsr_tasks(cfg, [name])})
+    unknown = [c for c in (cbars or []) if not any(abs(c - g) < 1e-9 for g in grid)]
+    if unknown:
+        raise ValueError(f"condition {name}: cbar {unknown} not in its grid {grid} "
+                         "(the model file's fsr.cbar_* lists)")
     tasks = [t for t in fsr_tasks(cfg, [name])
              if (cbars is None or any(abs(t[1] - c) < 1e-9 for c in cbars))
              and (bounds is None or t[2] in bounds)]
+    defined_lower = name == "S" and (bounds is None or "lower" in bounds)
+    if not tasks and not defined_lower:
+        raise ValueError(f"condition {name}: no point with bound {bounds} (it has "
+                         f"{sorted({t[2] for t in fsr_tasks(cfg, [name])})})")
     # Sweep from the grid end that converges most easily (large cbar: the body is already
     # moving towards the stance foot) towards the other end, each point warm-started from its
     # nearest solved neighbour; then one retry pass for failed points whose neighbours solved.
@@ -224,10 +244,13 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
                 by_cb[cb]["wall_time_s"] = row["wall_time_s"]
                 by_cb[cb]["start_log"] = row["start_log"]
         rows += list(by_cb.values())
-    if cond.category == "S" and name == "S" and (bounds is None or "lower" in bounds):
+    if defined_lower:
         rows += [_defined_lower(model.p, cb, name, ocps["liftoff_t0"].start_state,
                                 ocps["liftoff_t0"].terminal)
                  for cb in sorted({t[1] for t in tasks})]
+    digest = model_hash(cfg)
+    for r in rows:
+        r["model_hash"] = digest
     return sorted(rows, key=lambda r: (r["bound"], r["cbar"]))
 
 
