@@ -12,7 +12,14 @@ body:
   platform_mass_kg: 108.0
   gravity_m_s2: 9.81
   com_height_m: 1.01          # Table 6.1 c_z at cbar = 0.5; also sets the joint stiffnesses
-  omega0_per_s: 2.74          # Table 6.1; used to express FSR boundaries as cdot/omega0 (m)
+  # omega0 expresses FSR boundaries as cdot/omega0 (m). omega0_rule: stated (omega0_per_s, the
+  # thesis' Table 6.1 value, which is not derived from the other numbers), leg_factor
+  # (sqrt(g / (omega0_leg_factor x greater-trochanter height)) = 2.77 1/s: the rule the lateral
+  # analysis applies to each participant) or com_height (sqrt(g / com_height_m) = 3.12 1/s).
+  # The derived rules follow fsr.overrides of the body. Every FSR row records the value used.
+  omega0_rule: stated
+  omega0_per_s: 2.74
+  omega0_leg_factor: 1.34
 
 # Winter (2009) Fig. 4.1 height fractions and Table 4.1 (Dempster) segment data.
 winter:

@@ -21,6 +21,7 @@ import yaml
 from .anthropometry import SegmentModel
 from .atomic import write_text_atomic
 from .config import config_hash
+from .fsr.rules import omega0_per_s
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 PINNED = ["numpy", "scipy", "pandas", "pyarrow", "ezc3d", "casadi", "pingouin", "rerun-sdk",
@@ -180,6 +181,8 @@ def fsr_choices(ocp: dict) -> list[tuple[str, str]]:
          "a failed point or beyond the converged c̄",
          f"continuous_interpolant = {f.get('continuous_interpolant', 'pchip')}"),
         ("trunk CoM height", f"hat_com_mode = {ocp.get('hat_com_mode', 'match_com_height')}"),
+        ("ω0 of the FSR boundaries ċ/ω0", f"body.omega0_rule = {ocp['body'].get('omega0_rule', 'stated')}, "
+                                          f"ω0 = {omega0_per_s(ocp):.3f} 1/s"),
     ]
 
 

@@ -19,7 +19,7 @@ import pandas as pd
 
 from .rules import START_STATES
 
-COLUMNS = ["condition", "category", "start_state", "terminal", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
+COLUMNS = ["condition", "category", "start_state", "terminal", "omega0_per_s", "cbar", "bound", "boundary_m", "hof_boundary_m", "l_B_m",
            "status", "success", "iterations", "objective", "max_violation", "defect_max",
            "wall_time_s", "winning_start", "starts_tried", "starts_converged", "converged_starts", "start_log",
            "rel_velocity_m_s", "tf_s", "t_switch_s", "worst_constraint", "model_hash", "note"]

@@ -29,6 +29,8 @@ import casadi as ca
 import numpy as np
 import yaml
 
+from .rules import omega0_per_s
+
 UPRIGHT = np.array([0.0, np.pi / 2, 0.0, -np.pi / 2, -np.pi / 2])
 UPRIGHT_LEFT_STANCE = np.array([0.0, np.pi / 2, np.pi, 1.5 * np.pi, 1.5 * np.pi])
 STANCES = ("right", "left")
@@ -153,7 +155,7 @@ def params_from_dict(cfg: dict) -> Params:
                       x["peak_torque_Nm_per_kg"]["negative"] * b["mass_kg"]] for x in j])
     a = cfg["activation"]
     return Params(**seg, g=b["gravity_m_s2"], height_m=b["height_m"], body_mass_kg=b["mass_kg"],
-                  omega0_per_s=b["omega0_per_s"], com_height_m=b["com_height_m"],
+                  omega0_per_s=omega0_per_s(cfg), com_height_m=b["com_height_m"],
                   stiffness=np.array([x["stiffness_frac_mgcz"] * mgcz for x in j]),
                   damping=np.array([x["damping_Nms_per_rad"] for x in j]),
                   torque_max=tmax,

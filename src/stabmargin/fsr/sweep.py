@@ -96,7 +96,8 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     p = main.model.p
     rule = main.start_state if main.cond.initial_contact == "ds" else "none"
     row = dict(condition=main.cond.name, category=main.cond.category,
-               start_state=rule, terminal=main.terminal, cbar=cbar, bound=bound,
+               start_state=rule, terminal=main.terminal, omega0_per_s=p.omega0_per_s,
+               cbar=cbar, bound=bound,
                l_B_m=p.bos_width_m, hof_boundary_m=float(hof_boundary(cbar, p.bos_width_m, bound)))
     t0 = time.perf_counter()
     try:
@@ -255,7 +256,8 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
 
 
 def _defined_lower(p, cbar, name, rule, terminal):
-    return dict(condition=name, category="S", start_state=rule, terminal=terminal, cbar=cbar, bound="lower", l_B_m=p.bos_width_m,
+    return dict(condition=name, category="S", start_state=rule, terminal=terminal,
+                omega0_per_s=p.omega0_per_s, cbar=cbar, bound="lower", l_B_m=p.bos_width_m,
                 hof_boundary_m=0.0, boundary_m=0.0, rel_velocity_m_s=0.0, status="defined",
                 success=True, starts_tried=0, starts_converged=0, wall_time_s=0.0)
 

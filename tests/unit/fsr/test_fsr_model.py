@@ -98,3 +98,22 @@ def test_energy_conserved_undamped_unactuated(model, mode):
     assert drift / abs(E[0]) < 1e-6
     assert drift / Tmax < 1e-6        # stricter: relative to the kinetic energy exchanged
     assert Tmax > 1.0                 # the motion is not trivial
+
+
+def test_omega0_rules_follow_their_definitions():
+    """ω0² ℓ = g for each derived rule, with ℓ from the (overridden) body; the stated value is
+    the thesis' Table 6.1 and ignores the body."""
+    from stabmargin.fsr.model import read_model_config
+    from stabmargin.fsr.rules import omega0_per_s
+    for height in (1.80, 1.60):
+        cfg = read_model_config(None, {"body.height_m": height})
+        b, troch = cfg["body"], cfg["winter"]["greater_trochanter_height_frac"] * height
+        assert omega0_per_s(cfg) == 2.74
+        cfg["body"]["omega0_rule"] = "leg_factor"
+        assert omega0_per_s(cfg) ** 2 * 1.34 * troch == pytest.approx(b["gravity_m_s2"], rel=1e-12)
+        cfg["body"]["omega0_rule"] = "com_height"
+        assert omega0_per_s(cfg) ** 2 * b["com_height_m"] == pytest.approx(b["gravity_m_s2"], rel=1e-12)
+    assert read_model_config(None, {"body.omega0_rule": "leg_factor"})["body"]["omega0_rule"] == "leg_factor"
+    cfg["body"]["omega0_rule"] = "hof"
+    with pytest.raises(ValueError, match="body.omega0_rule 'hof'"):
+        omega0_per_s(cfg)

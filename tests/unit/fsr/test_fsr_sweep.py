@@ -151,6 +151,7 @@ def test_cli_solve_batch_and_combine(tmp_path):
     assert code == (0 if row["success"] else 3)
     if row["success"]:
         assert row["status"] == "Solve_Succeeded" and row["defect_max"] < 1e-6
+        assert row["omega0_per_s"] == 2.74
         assert row["boundary_m"] == pytest.approx(row["rel_velocity_m_s"] / 2.74)
     args = ap.parse_args(["fsr", "combine", str(out), "--out-dir", str(tmp_path / "fsr")])
     with warnings.catch_warnings():
