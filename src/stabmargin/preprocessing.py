@@ -8,8 +8,13 @@ import numpy as np
 import pandas as pd
 from scipy import interpolate, signal
 
-#: Winter's correction factor for a filter applied twice (forward and backward), 2nd-order passes.
-DOUBLE_PASS_CORRECTION = (2 ** 0.5 - 1) ** 0.25
+def double_pass_correction(pass_order: int, n_passes: int = 2) -> float:
+    """Winter's correction C = (2^(1/n_passes) − 1)^(1/(2 N)) of the cut-off of a Butterworth
+    low-pass of order N per pass applied ``n_passes`` times, so that the combined gain at the
+    cut-off is 1/√2 (0.802 for N = 2, n_passes = 2: the usual 4th-order zero-lag filter)."""
+    return (2 ** (1 / n_passes) - 1) ** (1 / (2 * pass_order))
+
+
 
 
 def find_runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -80,7 +85,7 @@ def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
         raise ValueError(f"zero-lag filter order must be even, got {order}")
     warped = np.tan(np.pi * cutoff_hz / rate_hz)
     if correct_double_pass:
-        warped /= DOUBLE_PASS_CORRECTION
+        warped /= double_pass_correction(order // 2)
     design_hz = np.arctan(warped) * rate_hz / np.pi
     if not 0 < design_hz < rate_hz / 2:
         raise ValueError(f"cut-off {cutoff_hz} Hz is not below the Nyquist frequency of {rate_hz} Hz")

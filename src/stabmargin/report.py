@@ -93,7 +93,8 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"Marker gaps of up to {pre['max_gap_s']:g} s were filled by cubic spline interpolation; longer "
         "gaps were left missing and reported. Trajectories were low-pass filtered with a "
         f"{pre['filter_order']}th-order zero-lag Butterworth filter at {pre['cutoff_hz']:g} Hz "
-        f"({pre['filter_order'] // 2}nd-order design run forward and backward), {correction}; series with "
+        f"(a Butterworth design of order {pre['filter_order'] // 2} run forward and backward), "
+        f"{correction}; series with "
         "remaining gaps were filtered per contiguous segment.",
         f"The whole-body centre of mass was computed under {len(model.variants)} segment models "
         f"({variants}) of the {model.name} model, mass fractions renormalised to sum to one. "

@@ -6,9 +6,12 @@ from stabmargin.preprocessing import (butterworth_coefficients, central_differen
                                       find_runs, gap_table, lowpass)
 
 
+@pytest.mark.parametrize("order", [2, 4, 6, 8])
 @pytest.mark.parametrize("correct, expected", [(False, 0.5), (True, 2 ** -0.5)])
-def test_double_pass_gain_at_cutoff(correct, expected):
-    b, a = butterworth_coefficients(6.0, 100.0, order=4, correct_double_pass=correct)
+def test_double_pass_gain_at_cutoff(order, correct, expected):
+    """The forward-backward gain |H|² at the cut-off: 0.5 uncorrected, 1/√2 with Winter's
+    correction, for every total order (one pass of order/2)."""
+    b, a = butterworth_coefficients(6.0, 100.0, order=order, correct_double_pass=correct)
     _, h = signal.freqz(b, a, worN=[6.0], fs=100.0)
     assert abs(h[0]) ** 2 == pytest.approx(expected, rel=1e-9)
 
