@@ -63,7 +63,8 @@ def event_anovas(mos: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFra
         if event == "quiet" and data["participant"].nunique() >= 3:
             cell = data.groupby(["participant", "fsr_model"], as_index=False)["mos_cm"].mean()
             res = stats.rm_anova_oneway(cell, "mos_cm", "fsr_model", "participant",
-                                        correction=st["sphericity_correction"], alpha=st["alpha"])
+                                        correction=st["sphericity_correction"], alpha=st["alpha"],
+                                        sphericity_alpha=st["sphericity_alpha"])
             anovas.append(pd.DataFrame([{"event": event, "effect": "fsr_model", **res}]))
             continue
         if event == "quiet" or data.empty or data["strategy"].nunique() < 2:
@@ -73,7 +74,8 @@ def event_anovas(mos: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFra
             continue
         a, p, x = stats.run_mixed_design(data, "mos_cm", "fsr_model", "strategy",
                                          outlier_rule=lat["outlier_rule"],
-                                         correction=st["sphericity_correction"], alpha=st["alpha"])
+                                         correction=st["sphericity_correction"], alpha=st["alpha"],
+                                         sphericity_alpha=st["sphericity_alpha"])
         anovas.append(a.assign(event=event))
         posthocs.append(p.assign(event=event))
         excluded.append(x.assign(event=event))

@@ -110,8 +110,11 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"{sta['window_s']:g} s from onset. MoS_peak definitions reported: "
         f"{', '.join(sta['mos_peak_definitions'])}; statistics used "
         f"{cfg['statistics']['mos_peak_definition']}.",
-        f"Statistics: per direction, one-way repeated-measures ANOVA (factor model), Mauchly's test, "
+        f"Statistics: per direction, one-way repeated-measures ANOVA (factor model), Mauchly's test "
+        f"(level {cfg['statistics'].get('sphericity_alpha', 0.05):g}), "
         f"Greenhouse–Geisser correction policy '{cfg['statistics']['sphericity_correction']}', "
+        f"Holm-adjusted p across the family of all direction × outcome ANOVAs (p_holm, beside each "
+        f"test's own p), "
         f"Bonferroni-adjusted paired t-tests, α = {cfg['statistics']['alpha']:g}.",
     ]
     if ocp:

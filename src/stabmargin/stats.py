@@ -42,6 +42,17 @@ def _pg(function: str, **kwargs):
         return getattr(_pingouin(), function)(**kwargs)
 
 
+def holm(p_values) -> np.ndarray:
+    """Holm (1979) step-down adjusted p across one family of tests (NaN stays NaN, is not
+    counted in the family)."""
+    p = np.asarray(p_values, float)
+    out = np.full_like(p, np.nan)
+    finite = np.isfinite(p)
+    if finite.any():
+        out[finite] = _pg("multicomp", pvals=p[finite], method="holm")[1]
+    return out
+
+
 def _check_policy(correction: str) -> None:
     if correction not in GG_POLICIES:
         raise ValueError(f"correction must be one of {GG_POLICIES}, got {correction!r}")

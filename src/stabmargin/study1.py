@@ -204,6 +204,10 @@ def direction_anovas(cells: pd.DataFrame, reference: str, correction: str = "aut
                                                  alpha, levels)
                 p_parts.append(post.assign(direction=direction, outcome=outcome))
     anova = pd.DataFrame(a_rows)
+    # family-wise control across every ANOVA of the study (directions x outcomes); the per-test
+    # p (p_report) and its significance stay as the thesis reports them
+    anova["p_holm"] = stats.holm(anova["p_report"])
+    anova["significant_holm"] = anova["p_holm"] < alpha
     cols = ["direction", "outcome"] + stats.POSTHOC_COLUMNS
     posthoc = pd.concat(p_parts, ignore_index=True)[cols] if p_parts else pd.DataFrame(
         columns=cols)

@@ -19,7 +19,8 @@ def statistics_options(cfg: dict, model: SegmentModel) -> dict:
     """Options of :func:`stabmargin.study1.run_study1_statistics` from the workflow config."""
     st = cfg["statistics"]
     return {"reference_model": model.reference, "gg_correction": st["sphericity_correction"],
-            "alpha": st["alpha"], "manual_exclusions": list(st["exclusions"])}
+            "alpha": st["alpha"], "sphericity_alpha": st["sphericity_alpha"],
+            "manual_exclusions": list(st["exclusions"])}
 
 
 def example_trace(results: Path, outcomes: pd.DataFrame, definition: str) -> dict | None:

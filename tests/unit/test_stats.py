@@ -97,6 +97,18 @@ def test_auto_policy_corrects_only_non_spherical_data():
                         correction="sometimes")
 
 
+def test_auto_policy_follows_the_sphericity_alpha():
+    """The auto policy corrects exactly when Mauchly's p is below sphericity_alpha."""
+    data = long_from_wide(sample(SPHERICAL, 20, 5))
+    mauchly_p = rm_anova_oneway(data, "y", "model", "participant")["mauchly_p"]
+    assert 0.05 <= mauchly_p < 1
+    below = rm_anova_oneway(data, "y", "model", "participant", sphericity_alpha=mauchly_p / 2)
+    above = rm_anova_oneway(data, "y", "model", "participant",
+                            sphericity_alpha=min(1.0, mauchly_p * 1.01))
+    assert not below["sphericity_corrected"] and above["sphericity_corrected"]
+    assert above["p_report"] == above["p_corrected"] and below["p_report"] == below["p"]
+
+
 def test_two_levels_equal_squared_paired_t():
     wide = sample(np.eye(2), 9, 13)
     res = rm_anova_oneway(long_from_wide(wide, LEVELS[:2]), "y", "model", "participant")

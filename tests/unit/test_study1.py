@@ -104,6 +104,24 @@ def test_direction_anovas_match_statsmodels(trials):
         ["direction", "outcome"]).A.transform("size") == 3)).all()
 
 
+def test_holm_adjusted_p_across_the_family_of_anovas(trials):
+    """p_holm over the 16 direction × outcome ANOVAs equals statsmodels' Holm; the family
+    shrinks when an ANOVA is not computed (its p is NaN and not counted)."""
+    from statsmodels.stats.multitest import multipletests
+    cells = study1.cell_means(trials)
+    anova, _ = study1.direction_anovas(cells, "WFM")
+    expected = multipletests(anova["p_report"], method="holm")[1]
+    assert anova["p_holm"].to_numpy() == pytest.approx(expected, rel=1e-12)
+    assert (anova["p_holm"] >= anova["p_report"] - 1e-15).all()
+    assert (anova["significant_holm"] == (anova["p_holm"] < 0.05)).all()
+    fewer = cells[~((cells.direction == "left") & ~cells.participant.isin(["P01", "P02"]))]
+    anova, _ = study1.direction_anovas(fewer, "WFM")
+    computed = anova["p_report"].notna()
+    assert computed.sum() == 12 and anova.loc[~computed, "p_holm"].isna().all()
+    assert anova.loc[computed, "p_holm"].to_numpy() == pytest.approx(
+        multipletests(anova.loc[computed, "p_report"], method="holm")[1], rel=1e-12)
+
+
 def test_direction_with_too_few_cases_is_reported_not_computed(trials):
     cells = study1.cell_means(trials)
     cells = cells[~((cells.direction == "left") & ~cells.participant.isin(["P01", "P02"]))]
@@ -236,3 +254,18 @@ def test_run_from_parquet_and_csv_files(trials, tmp_path):
     anova = pd.read_csv(paths["anova"])
     assert "figure_4_1_svg" not in paths
     assert not anova["sphericity_corrected"].any()
+
+
+def test_sphericity_alpha_is_a_config_key_that_reaches_the_anovas(root):
+    """statistics.sphericity_alpha (schema default 0.05) is validated and handed to the Study 1
+    statistics (rm_anova_oneway tests Mauchly's p against it: test_stats)."""
+    import yaml
+
+    from stabmargin.anthropometry import SegmentModel
+    from stabmargin.config import validate_config
+    from stabmargin.study1_cli import statistics_options
+    cfg = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()))
+    assert cfg["statistics"]["sphericity_alpha"] == 0.05
+    cfg["statistics"]["sphericity_alpha"] = 0.2
+    model = SegmentModel.from_yaml(root / cfg["segment_model"])
+    assert statistics_options(cfg, model)["sphericity_alpha"] == 0.2

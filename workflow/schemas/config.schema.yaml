@@ -99,7 +99,8 @@ properties:
     additionalProperties: false
     properties:
       alpha: {description: Significance level., type: number, default: 0.05}
-      sphericity_correction: {description: "Greenhouse–Geisser policy: auto (when Mauchly's p < alpha), always, never.", enum: [auto, always, never], default: auto}
+      sphericity_correction: {description: "Greenhouse–Geisser policy: auto (when Mauchly's p < sphericity_alpha), always, never.", enum: [auto, always, never], default: auto}
+      sphericity_alpha: {description: "Level of Mauchly's test below which the auto policy applies the Greenhouse–Geisser correction (Study 1 and the lateral ANOVAs).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
       mos_peak_definition: {description: MoS_peak definition the statistics use., enum: [xcom_extreme, peak_platform_velocity], default: xcom_extreme}
       exclusions:
         description: Manual exclusions, each {participant, trial, reason}.
