@@ -20,29 +20,10 @@ import casadi as ca
 import numpy as np
 
 from .conditions import Condition, Segment, build_mesh
-from .model import UPRIGHT, UPRIGHT_LEFT_STANCE, Model
+from .model import Model, joint_coordinates
 from .rules import START_STATES, TERMINALS
 
-NX, NU = 18, 8
-
-
-def joint_coordinates(stance: str = "right"):
-    """Affine map between the model's states (q, dq, a) and the stored decision variables
-    (p_x, joint angles, pdot_x, joint angular velocities, a): ``x = T z + offset``.
-
-    The joint angles and rates are those of ``model.relative_angles``/``relative_rates``, so
-    the ranges of motion and the joint-velocity limit are simple variable bounds: no constraint
-    rows (and no slacks) in the KKT system, 236 fewer rows at N = 29. An absolute angle is the
-    upright one plus (right stance) or minus (left stance) the sum of the joint angles below it.
-    """
-    sign = 1.0 if stance == "right" else -1.0
-    chain = sign * np.tril(np.ones((4, 4)))
-    T = np.eye(NX)
-    T[1:5, 1:5] = chain
-    T[6:10, 6:10] = chain
-    offset = np.zeros(NX)
-    offset[1:5] = (UPRIGHT if stance == "right" else UPRIGHT_LEFT_STANCE)[1:]
-    return T, np.linalg.inv(T), offset
+NX, NU = 18, 8  # states (q, dq, a) and excitations per node
 
 
 @dataclass

@@ -226,6 +226,26 @@ def relative_rates(dq, stance: str = "right"):
     return rates if stance == "right" else -rates
 
 
+def joint_coordinates(stance: str = "right"):
+    """Affine map between the model's states (q, dq, a) and the stored decision variables
+    (p_x, joint angles, pdot_x, joint angular velocities, a): ``x = T z + offset``.
+
+    The joint angles and rates are those of ``model.relative_angles``/``relative_rates``, so
+    the ranges of motion and the joint-velocity limit are simple variable bounds: no constraint
+    rows (and no slacks) in the KKT system, 236 fewer rows at N = 29. An absolute angle is the
+    upright one plus (right stance) or minus (left stance) the sum of the joint angles below it.
+    """
+    sign = 1.0 if stance == "right" else -1.0
+    chain = sign * np.tril(np.ones((4, 4)))
+    n_x = 2 * N_Q + N_ACT            # states (q, dq, a)
+    T = np.eye(n_x)
+    T[1:5, 1:5] = chain
+    T[6:10, 6:10] = chain
+    offset = np.zeros(n_x)
+    offset[1:5] = (UPRIGHT if stance == "right" else UPRIGHT_LEFT_STANCE)[1:]
+    return T, np.linalg.inv(T), offset
+
+
 class Model:
     """Symbolic EOM ``M qdd + C qd + G = Q + J^T lam`` and derived functions (CasADi)."""
 
