@@ -115,6 +115,10 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"Greenhouse–Geisser correction policy '{cfg['statistics']['sphericity_correction']}', "
         f"Holm-adjusted p across the family of all direction × outcome ANOVAs (p_holm, beside each "
         f"test's own p), "
+        + ("r averaged over trials and participants and tested on Fisher's z scale (artanh r), "
+           "back-transformed for the tables, "
+           if cfg["statistics"].get("r_average", "fisher_z") == "fisher_z" else
+           "r averaged and tested as it is (the thesis), ") +
         f"Bonferroni-adjusted paired t-tests, α = {cfg['statistics']['alpha']:g}.",
     ]
     if ocp:

@@ -32,6 +32,7 @@ DEFAULT_CONFIG = {
     "gg_correction": "auto",        # 'auto' | 'always' | 'never'
     "alpha": 0.05,
     "sphericity_alpha": 0.05,
+    "r_average": "fisher_z",        # 'fisher_z' | 'raw' (the thesis): how r is averaged and tested
     "condition": "perturbation",    # Study 1 uses the small fixed-BoS perturbations only
     "magnitude": "small",
     "max_foot_displacement_m": None,  # None: rely on the kinematic `stepped` flag only
@@ -150,15 +151,34 @@ def select_trials(trials: pd.DataFrame, condition: str | None, magnitude: str | 
     return out
 
 
-def cell_means(trials: pd.DataFrame, outcomes: Iterable[str] = OUTCOMES) -> pd.DataFrame:
+R_AVERAGES = ("fisher_z", "raw")
+
+
+def fisher_z(r) -> np.ndarray:
+    """Fisher's z = artanh(r); |r| = 1 is clipped to 1 − 1e-15 so z stays finite."""
+    return np.arctanh(np.clip(np.asarray(r, float), -1 + 1e-15, 1 - 1e-15))
+
+
+def cell_means(trials: pd.DataFrame, outcomes: Iterable[str] = OUTCOMES,
+               r_average: str = "fisher_z") -> pd.DataFrame:
     """Mean of each outcome within participant × direction × model, with the trial count.
 
     NaN values (e.g. ``r`` of the reference model) are skipped, so a cell is NaN only when
-    every trial in it is.
+    every trial in it is. ``r_average``: ``fisher_z`` averages r on Fisher's z scale (column
+    ``r_z``, the scale the ANOVA tests; ``r`` is its back-transform tanh(mean z)), ``raw``
+    averages r itself (the thesis) and adds no ``r_z``.
     """
+    if r_average not in R_AVERAGES:
+        raise ValueError(f"r_average {r_average!r}: expected one of {R_AVERAGES}")
     outcomes = list(outcomes)
+    trials = trials.copy()
+    if r_average == "fisher_z" and "r" in outcomes:
+        trials["r_z"] = fisher_z(trials["r"])
+        outcomes = outcomes + ["r_z"]
     grouped = trials.groupby(["participant", "direction", "model"], observed=True, sort=False)
     out = grouped[outcomes].mean()
+    if "r_z" in out:
+        out["r"] = np.tanh(out["r_z"])
     out.insert(0, "n_trials", grouped["trial"].nunique())
     return out.reset_index()
 
@@ -181,12 +201,15 @@ def direction_anovas(cells: pd.DataFrame, reference: str, correction: str = "aut
     """
     models = model_order(cells["model"], reference)
     everyone = set(cells["participant"])
+    # r is tested on the scale it was averaged on (Fisher's z when cell_means added r_z)
+    analysed = {"r": "r_z"} if "r_z" in cells else {}
     a_rows, p_parts = [], []
     for direction in direction_order(cells["direction"]):
         sub = cells[cells["direction"] == direction]
         for outcome in outcomes:
             levels = [m for m in models if outcome not in ERROR_OUTCOMES or m != reference]
-            data, dropped = stats.complete_cases(sub, outcome, "model", "participant", levels)
+            column = analysed.get(outcome, outcome)
+            data, dropped = stats.complete_cases(sub, column, "model", "participant", levels)
             # Also name participants with no cell at all here (every trial excluded).
             dropped = sorted(set(dropped) | (everyone - set(sub["participant"])))
             if data["participant"].nunique() < MIN_CASES:
@@ -195,12 +218,13 @@ def direction_anovas(cells: pd.DataFrame, reference: str, correction: str = "aut
                                **_not_computed(data["participant"].nunique()),
                                "models": ";".join(levels), "dropped_subjects": ";".join(dropped)})
                 continue
-            res = stats.rm_anova_oneway(data, outcome, "model", "participant", correction,
+            res = stats.rm_anova_oneway(data, column, "model", "participant", correction,
                                         alpha, sphericity_alpha)
             a_rows.append({"direction": direction, "outcome": outcome, **res,
-                           "models": ";".join(levels), "dropped_subjects": ";".join(dropped)})
+                           "models": ";".join(levels), "dropped_subjects": ";".join(dropped),
+                           "tested_as": column})
             if res["significant"]:
-                post = stats.pairwise_bonferroni(data, outcome, "model", "participant",
+                post = stats.pairwise_bonferroni(data, column, "model", "participant",
                                                  alpha, levels)
                 p_parts.append(post.assign(direction=direction, outcome=outcome))
     anova = pd.DataFrame(a_rows)
@@ -222,9 +246,11 @@ def _not_computed(n: int) -> dict:
 
 
 def summarise_cells(cells: pd.DataFrame, outcomes: Iterable[str] = OUTCOMES) -> pd.DataFrame:
-    """Across participants: mean, SE (SD/√n, ddof=1) and n per direction × model × outcome."""
+    """Across participants: mean, SE (SD/√n, ddof=1) and n per direction × model × outcome
+    (``r_z`` too when r was averaged on Fisher's z scale)."""
+    outcomes = list(outcomes) + (["r_z"] if "r_z" in cells else [])
     long = cells.melt(id_vars=["participant", "direction", "model"],
-                      value_vars=list(outcomes), var_name="outcome").dropna(subset=["value"])
+                      value_vars=outcomes, var_name="outcome").dropna(subset=["value"])
     g = long.groupby(["direction", "model", "outcome"], observed=True, sort=False)["value"]
     out = g.agg(mean="mean", sd=lambda x: x.std(ddof=1), n="count").reset_index()
     out["se"] = out["sd"] / np.sqrt(out["n"])
@@ -278,7 +304,7 @@ def run_study1_statistics(trial_outcomes: pd.DataFrame, quiet_com: pd.DataFrame,
     definition = _mos_peak_definition(trials)
     manual = manual_in_selection(cfg["manual_exclusions"], trials, trial_outcomes)
     qc = exclusion_table(trials, manual, cfg["max_foot_displacement_m"])
-    cells = cell_means(apply_exclusions(trials, qc))
+    cells = cell_means(apply_exclusions(trials, qc), r_average=cfg["r_average"])
     anova, posthoc = direction_anovas(cells, cfg["reference_model"], cfg["gg_correction"],
                                       cfg["alpha"], cfg["sphericity_alpha"])
     models = model_order(cells["model"], cfg["reference_model"])

@@ -20,6 +20,7 @@ def statistics_options(cfg: dict, model: SegmentModel) -> dict:
     st = cfg["statistics"]
     return {"reference_model": model.reference, "gg_correction": st["sphericity_correction"],
             "alpha": st["alpha"], "sphericity_alpha": st["sphericity_alpha"],
+            "r_average": st["r_average"],
             "manual_exclusions": list(st["exclusions"])}
 
 

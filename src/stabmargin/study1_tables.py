@@ -162,10 +162,16 @@ def table_4_3(cells: pd.DataFrame, anova: pd.DataFrame, posthoc: pd.DataFrame,
         for direction in direction_order(cells["direction"]):
             marks = cell_letters(posthoc, direction, outcome, letters)
             csv_row, tex_row = [label, direction], [label, direction]
+            on_z = outcome == "r" and "r_z" in cells   # r averaged on Fisher's z scale
             for m in models:
                 sel = (cells["direction"] == direction) & (cells["model"] == m)
-                mean, se, _ = mean_se(cells.loc[sel, outcome] * factor)
-                text = format_mean_se(mean, se, dec)
+                if on_z:  # back-transformed mean, SE on the z scale it was tested on
+                    mean, se, _ = mean_se(cells.loc[sel, "r_z"])
+                    text = format_mean_se(np.tanh(mean), se, dec)
+                    text = text if text == DASH else text[:-1] + " z)"
+                else:
+                    mean, se, _ = mean_se(cells.loc[sel, outcome] * factor)
+                    text = format_mean_se(mean, se, dec)
                 csv_row.append(text + (f" [{','.join(marks[m])}]" if marks.get(m) else ""))
                 tex_row.append(latex_escape(text) + (f"$^{{{','.join(marks[m])}}}$"
                                                      if marks.get(m) else ""))
@@ -176,7 +182,9 @@ def table_4_3(cells: pd.DataFrame, anova: pd.DataFrame, posthoc: pd.DataFrame,
     header = ["outcome", "direction", *models, "F", "p"]
     caption = (f"Mean (± SE) of r, RMS and ME ({length_unit}) of each simplified model "
                "against the reference, by perturbation direction, with the repeated-measures "
-               "ANOVA (Greenhouse–Geisser corrected dfs where sphericity failed)")
+               "ANOVA (Greenhouse–Geisser corrected dfs where sphericity failed)"
+               + ("; r averaged and tested on Fisher's z scale: back-transformed mean "
+                  "(± SE of z)" if "r_z" in cells else ""))
     latex = latex_table(header, tex_rows, caption, "tab:study1-errors", legend,
                         escape_body=False)
     return FormattedTable(pd.DataFrame(csv_rows, columns=header), latex, legend)

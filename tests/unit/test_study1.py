@@ -269,3 +269,37 @@ def test_sphericity_alpha_is_a_config_key_that_reaches_the_anovas(root):
     cfg["statistics"]["sphericity_alpha"] = 0.2
     model = SegmentModel.from_yaml(root / cfg["segment_model"])
     assert statistics_options(cfg, model)["sphericity_alpha"] == 0.2
+
+
+def test_r_is_averaged_and_tested_on_fisher_z(trials):
+    """fisher_z: each cell's r is tanh(mean artanh r) over its trials and the ANOVA on r is the
+    RM ANOVA of the cells' z values (statsmodels); raw keeps the thesis' arithmetic mean."""
+    z_cells = study1.cell_means(trials, r_average="fisher_z")
+    raw_cells = study1.cell_means(trials, r_average="raw")
+    sel = (trials.participant == "P03") & (trials.direction == "right") & (trials.model == "CoMp")
+    row = lambda c: c[(c.participant == "P03") & (c.direction == "right") & (c.model == "CoMp")].iloc[0]  # noqa: E731
+    assert row(z_cells)["r"] == pytest.approx(np.tanh(np.arctanh(trials.loc[sel, "r"]).mean()), rel=1e-12)
+    assert row(raw_cells)["r"] == pytest.approx(trials.loc[sel, "r"].mean(), rel=1e-12)
+    assert "r_z" not in raw_cells
+    anova, _ = study1.direction_anovas(z_cells, "WFM", correction="never")
+    got = anova[(anova.direction == "right") & (anova.outcome == "r")].iloc[0]
+    assert got["tested_as"] == "r_z"
+    sub = z_cells[(z_cells.direction == "right") & (z_cells.model != "WFM")].copy()
+    sub["z"] = np.arctanh(sub["r"])                     # from the back-transformed r
+    ref = AnovaRM(sub, "z", "participant", within=["model"]).fit().anova_table.iloc[0]
+    assert got["F"] == pytest.approx(ref["F Value"], rel=1e-9)
+    raw_anova, _ = study1.direction_anovas(raw_cells, "WFM", correction="never")
+    raw = raw_anova[(raw_anova.direction == "right") & (raw_anova.outcome == "r")].iloc[0]
+    assert raw["tested_as"] == "r" and raw["F"] != pytest.approx(got["F"], rel=1e-6)
+    with pytest.raises(ValueError, match="r_average 'median'"):
+        study1.cell_means(trials, r_average="median")
+
+
+def test_table_4_3_gives_r_back_transformed_with_the_se_of_z(trials):
+    cells = study1.cell_means(trials)
+    anova, posthoc = study1.direction_anovas(cells, "WFM")
+    table = table_4_3(cells, anova, posthoc, ["NAr", "HTP", "CoMp"], "cm")
+    r_row = table.csv[(table.csv["direction"] == "forward") & table.csv["outcome"].str.startswith("r")].iloc[0]
+    z = cells.loc[(cells.direction == "forward") & (cells.model == "HTP"), "r_z"]
+    assert r_row["HTP"].startswith(f"{np.tanh(z.mean()):.3f} (± ") and " z)" in r_row["HTP"]
+    assert "Fisher's z" in table.latex

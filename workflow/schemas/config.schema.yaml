@@ -100,6 +100,7 @@ properties:
     properties:
       alpha: {description: Significance level., type: number, default: 0.05}
       sphericity_correction: {description: "Greenhouse–Geisser policy: auto (when Mauchly's p < sphericity_alpha), always, never.", enum: [auto, always, never], default: auto}
+      r_average: {description: "How the correlation r of a simplified model with the reference enters the statistics: fisher_z (per-participant means and the ANOVA on Fisher's z = artanh r, back-transformed for the tables; r is bounded and skewed near its ceiling) or raw (r averaged and tested as it is, as in the thesis).", enum: [fisher_z, raw], default: fisher_z}
       sphericity_alpha: {description: "Level of Mauchly's test below which the auto policy applies the Greenhouse–Geisser correction (Study 1 and the lateral ANOVAs).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
       mos_peak_definition: {description: MoS_peak definition the statistics use., enum: [xcom_extreme, peak_platform_velocity], default: xcom_extreme}
       exclusions:
