@@ -84,23 +84,31 @@ def adjusted_mos(c_bar, com_velocity_m_s, omega0_rad_s: float, boundary_m):
     return np.asarray(com_velocity_m_s) / omega0_rad_s - np.asarray(boundary_m)
 
 
-def platform_events(platform_velocity_m_s: np.ndarray, onset: int) -> dict[str, int]:
-    """P1: the platform speed first reaches half its peak; P2: the peak speed (sample indices)."""
-    speed = np.abs(np.nan_to_num(platform_velocity_m_s[onset:], nan=0.0))
-    p2 = int(np.argmax(speed))
+def platform_events(platform_velocity_m_s: np.ndarray, onset: int,
+                    stop: int | None = None) -> dict[str, int]:
+    """P1: the platform speed first reaches half its peak; P2: the peak speed (sample indices),
+    both inside the analysis window [onset, stop). Missing samples (NaN) are skipped, never read
+    as zero speed; a window without any platform speed is an error."""
+    speed = np.abs(np.asarray(platform_velocity_m_s, float)[onset:stop])
+    if not np.isfinite(speed).any():
+        raise ValueError(f"no platform speed in the analysis window (samples {onset} to "
+                         f"{onset + len(speed)})")
+    p2 = int(np.nanargmax(speed))
     p1 = int(np.flatnonzero(speed[:p2 + 1] >= 0.5 * speed[p2])[0])
     return {"P1": onset + p1, "P2": onset + p2}
 
 
 def classify_strategy(right_edge_rel_y_m: np.ndarray, onset: int, stop: int,
-                      threshold_m: float, rate_hz: float) -> dict:
+                      threshold_m: float, rate_hz: float, baseline_s: float = 0.1) -> dict:
     """fBoS (counterbalance: the right BoS boundary stays put) or ΔBoS (a step moves it).
 
     ``right_edge_rel_y_m`` is the right boundary relative to the platform. Evidence returned:
-    the largest displacement (m) of the boundary from its pre-onset position within
-    [onset, stop) and when it first exceeded the threshold (s after onset).
+    the largest displacement (m) of the boundary from its pre-onset position (mean over the
+    ``baseline_s`` before onset, whatever the rate) within [onset, stop) and when it first
+    exceeded the threshold (s after onset).
     """
-    ref = np.nanmean(right_edge_rel_y_m[max(onset - 10, 0):onset + 1])
+    baseline = max(int(round(baseline_s * rate_hz)), 1)
+    ref = np.nanmean(right_edge_rel_y_m[max(onset - baseline, 0):onset + 1])
     moved = np.abs(right_edge_rel_y_m[onset:stop] - ref)
     over = np.flatnonzero(moved > threshold_m)
     return {"strategy": "dBoS" if over.size else "fBoS",
@@ -108,7 +116,8 @@ def classify_strategy(right_edge_rel_y_m: np.ndarray, onset: int, stop: int,
             "boundary_change_time_s": float(over[0] / rate_hz) if over.size else np.nan}
 
 
-def trial_strategy(ts: pd.DataFrame, onset_frame: int, window_s: float, threshold_m: float) -> dict:
+def trial_strategy(ts: pd.DataFrame, onset_frame: int, window_s: float, threshold_m: float,
+                   baseline_s: float = 0.1) -> dict:
     """Strategy of one trial from its WFM time series: the right BoS boundary is the rightmost
     foot marker (``bos_ml_min_m``), so a crossover step of the left foot counts as well as a
     side step of the right one."""
@@ -117,18 +126,22 @@ def trial_strategy(ts: pd.DataFrame, onset_frame: int, window_s: float, threshol
     onset = int(np.searchsorted(ts["frame"].to_numpy(), onset_frame))
     stop = min(onset + int(round(window_s * rate)) + 1, len(ts))
     right = (ts["bos_ml_min_m"] - ts["platform_y_m"]).to_numpy()
-    return classify_strategy(right, onset, stop, threshold_m, rate)
+    return classify_strategy(right, onset, stop, threshold_m, rate, baseline_s)
 
 
 def trial_mos_rows(ts: pd.DataFrame, fsr: pd.DataFrame, omega0_rad_s: float, onset_frame: int,
-                   window_s: float, threshold_m: float, ids: dict) -> tuple[list[dict], dict]:
-    """ξ at P1 and P2 with each FSR model for one large-left trial (WFM time series)."""
+                   window_s: float, threshold_m: float, ids: dict,
+                   baseline_s: float = 0.1) -> tuple[list[dict], dict]:
+    """ξ at P1 and P2 (inside the analysis window) with each FSR model for one large-left trial
+    (WFM time series)."""
     ts = ts.sort_values("frame")
     frame = ts["frame"].to_numpy()
     onset = int(np.searchsorted(frame, onset_frame))
     right, left = ts["lateral_right_y_m"].to_numpy(), ts["lateral_left_y_m"].to_numpy()
-    qc = {**ids, **trial_strategy(ts, onset_frame, window_s, threshold_m)}
-    events = platform_events(ts["platform_vy_m_s"].to_numpy(), onset)
+    qc = {**ids, **trial_strategy(ts, onset_frame, window_s, threshold_m, baseline_s)}
+    rate = 1.0 / np.median(np.diff(ts["time_s"].to_numpy()))
+    stop = min(onset + int(round(window_s * rate)) + 1, len(ts))
+    events = platform_events(ts["platform_vy_m_s"].to_numpy(), onset, stop)
     rows = []
     for event, i in events.items():
         c_bar, l_b = normalised_com(ts["com_y_m"].iloc[i], right[i], left[i])

@@ -35,7 +35,8 @@ def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
                 ids_rule = {"start_state": rule, **ids}
                 if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
                     r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
-                                                  float(t.cfg_window_s), threshold, ids_rule)
+                                                  float(t.cfg_window_s), threshold, ids_rule,
+                                                  cfg["lateral"]["strategy_baseline_s"])
                     rows += r
                     if rule == next(iter(fsr_by_rule)):  # the strategy does not depend on the FSR
                         decisions.append({k: v for k, v in d.items() if k != "start_state"})

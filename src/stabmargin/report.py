@@ -141,6 +141,14 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
                           f"trial ({guess['participant']}, {guess['trial']}: frontal-plane posture "
                           f"over {guess.get('duration_s', 1.0):g} s from the perturbation onset) "
                           "resampled to the mesh.")
+        lat = cfg.get("lateral", {})
+        paras.append(
+            "Adjusted lateral MoS: large leftward perturbations were classified as ΔBoS when the "
+            f"right BoS boundary moved more than {lat.get('strategy_threshold_m', 0.05):g} m "
+            "(relative to the platform) from its mean over the "
+            f"{lat.get('strategy_baseline_s', 0.1):g} s before onset within the analysis window, "
+            "else fBoS; P1 (platform speed first at half its peak) and P2 (peak speed) were taken "
+            "inside the analysis window.")
         rules = cfg.get("fsr", {}).get("start_states", [f.get("start_state", "free")])
         used = cfg.get("lateral", {}).get("fsr_start_state", f.get("start_state", "free"))
         paras.append(

@@ -100,3 +100,31 @@ def test_reading_the_fsr_stage_wide_csv(tmp_path):
     assert boundary_function(fsr, "S")(0.5, 0.443) == pytest.approx(-0.3)
     with pytest.raises(ValueError, match="no condition 'Pmid'"):
         boundary_function(fsr, "Pmid")
+
+
+def test_p2_is_the_peak_inside_the_analysis_window():
+    """A faster platform movement after the window (e.g. the return of the platform) is not P2;
+    missing speed samples are skipped, and a window without any is an error."""
+    v = np.zeros(600)
+    v[100:130] = np.linspace(0, 0.87, 30)
+    v[130:160] = np.linspace(0.87, 0, 30)
+    v[400:420] = -1.5                       # after the 2-s window of a 100 Hz trial: 100..301
+    assert platform_events(v, 100, 301)["P2"] == 129
+    assert platform_events(v, 100)["P2"] >= 400      # the old whole-trial maximum
+    gappy = v.copy()
+    gappy[120:125] = np.nan
+    assert platform_events(gappy, 100, 301)["P2"] == 129
+    with pytest.raises(ValueError, match="no platform speed in the analysis window"):
+        platform_events(np.full(300, np.nan), 100, 301)
+
+
+def test_strategy_baseline_is_a_time_not_a_sample_count():
+    """The same ramp before onset sampled at 100 and 200 Hz gives the same reference, so the
+    same displacement: the baseline covers 0.1 s at either rate."""
+    out = {}
+    for rate in (100.0, 200.0):
+        t = np.arange(int(3 * rate)) / rate
+        y = np.where(t < 1.0, -0.2 + 0.05 * t, -0.15)   # drifts until the onset at 1 s
+        out[rate] = classify_strategy(y, int(rate), len(t), 0.05, rate, baseline_s=0.1)
+    assert out[100.0]["right_boundary_max_displacement_m"] == pytest.approx(
+        out[200.0]["right_boundary_max_displacement_m"], abs=1e-12)

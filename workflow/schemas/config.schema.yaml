@@ -125,6 +125,7 @@ properties:
         description: "Outlier exclusion before the mixed ANOVAs: null (none) or {method: z, k: K} (a case with |z| > K in any cell is removed from every cell, and reported)."
         type: [object, "null"]
         default: null
+      strategy_baseline_s: {description: "The right BoS boundary's reference position is its mean over this long before the perturbation onset (s; the same time at any sampling rate).", type: number, exclusiveMinimum: 0, default: 0.1}
       fsr_start_state:
         description: "The start-state rule of the FSR that the adjusted lateral MoS, Table 6.3 and the mixed ANOVAs use (one of fsr.start_states): free (the thesis: q(t0) fixed, velocities free), lift_only (the left foot may only leave the platform upward), foot_at_rest (J q̇ = 0). The report adds Table 6.3's P2 means under every rule computed."
         enum: [free, lift_only, foot_at_rest]
