@@ -150,6 +150,22 @@ def foot_displacement(kin: Kinematics, start: int, stop: int) -> dict[str, float
     return out
 
 
+def stepping(feet: dict[str, float], step_threshold_m: float, source, end_frame: int) -> dict:
+    """``stepped`` (a foot ends the window more than ``step_threshold_m`` from where it started)
+    and ``max_foot_displacement_m`` (the larger foot's, NaN-safe and independent of the order of
+    the feet) from :func:`foot_displacement`'s values. A window whose end shows neither foot
+    cannot decide stepping: an error naming the file and the frame."""
+    final = np.array([v for k, v in feet.items() if k.startswith("final_")], float)
+    largest = np.array([v for k, v in feet.items()
+                        if k.startswith("max_") and k.endswith("foot_displacement_m")], float)
+    if not np.isfinite(final).any():
+        raise ValueError(f"{source}: no foot marker seen at the end of the analysis window "
+                         f"(frame {end_frame}): stepping cannot be decided")
+    return {"stepped": bool(np.nanmax(final) > step_threshold_m),
+            "max_foot_displacement_m": float(np.nanmax(largest))
+            if np.isfinite(largest).any() else np.nan}
+
+
 def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings,
                           direction: str, reference: str) -> tuple[list[dict], dict]:
     """MoS_peak under each definition and the error metrics against the reference model.
@@ -171,10 +187,8 @@ def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings
               "axis": name, **foot_displacement(kin, onset, stop)}
     peak_v = st.peak_velocity_index(kin.platform_velocity_m_s[:, axis], window)
     events["peak_platform_velocity_frame"] = None if peak_v is None else first + peak_v
-    final_move = max(v for k, v in events.items() if k.startswith("final_") and np.isfinite(v))
-    events["stepped"] = bool(final_move > settings.step_threshold_m)
-    events["max_foot_displacement_m"] = max(v for k, v in events.items()
-                                            if k.startswith("max_") and k.endswith("foot_displacement_m"))
+    events.update(stepping(events, settings.step_threshold_m, kin.data.source,
+                           first + stop - 1))
     ref_mos = series[reference][f"mos_{name}"][window]
     rows = []
     for model, s in series.items():
