@@ -146,19 +146,17 @@ def fsr_figure(points: pd.DataFrame, fsr: pd.DataFrame, base: Path) -> None:
 
 
 def start_state_table(mos_all: pd.DataFrame) -> pd.DataFrame:
-    """Table 6.3's means (± SD, cm) under every start-state rule side by side: one row per event,
-    strategy and FSR model, one column per rule (Hof's does not depend on the rule)."""
-    t = mos_all.groupby(["start_state", "event", "strategy", "fsr_model"])["mos_cm"] \
-        .agg(n="count", mean_cm="mean", sd_cm="std").reset_index()
-    t["mean_sd_cm"] = [f"{m:.1f} ± {s:.1f}" if np.isfinite(s) else (f"{m:.1f}" if np.isfinite(m) else "–")
-                       for m, s in zip(t["mean_cm"], t["sd_cm"])]
-    wide = t.pivot_table(index=["event", "strategy", "fsr_model"], columns="start_state",
-                         values="mean_sd_cm", aggfunc="first")
+    """Table 6.3 (``lateral.summary_table``) under every start-state rule side by side: one row
+    per event, strategy and FSR model, one ``mos_cm_<rule>`` column per rule (Hof's does not
+    depend on the rule)."""
+    keys = ["event", "strategy", "fsr_model"]
+    t = pd.concat([lateral.summary_table(part).assign(start_state=rule)
+                   for rule, part in mos_all.groupby("start_state")], ignore_index=True)
+    wide = t.pivot_table(index=keys, columns="start_state", values="mean_sd_cm", aggfunc="first")
     order = {r: i for i, r in enumerate(START_STATES)}
     wide = wide[sorted(wide.columns, key=lambda c: order.get(c, len(order)))]
     wide.columns = [f"mos_cm_{c}" for c in wide.columns]
-    n = t.groupby(["event", "strategy", "fsr_model"])["n"].max().rename("n")
-    return wide.join(n).reset_index()
+    return wide.join(t.groupby(keys)["n"].max()).reset_index()
 
 
 START_STATE_STYLES = {"free": "-", "lift_only": "--", "foot_at_rest": ":"}

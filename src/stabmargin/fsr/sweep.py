@@ -8,6 +8,7 @@ with status ``defined``).
 """
 from __future__ import annotations
 
+import copy
 import json
 import multiprocessing as mp
 import sys
@@ -160,12 +161,12 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
 
 
 def model_hash(cfg: dict) -> str:
-    """Short SHA-256 of the resolved model file without its start-state rule: batches of one FSR
-    (solved under several rules) share it; a batch of another model does not."""
-    import hashlib
-    rest = json.loads(json.dumps(cfg, default=str))
+    """``config_hash`` of the resolved model file without its start-state rule: batches of one
+    FSR (solved under several rules) share it; a batch of another model does not."""
+    from ..config import config_hash
+    rest = copy.deepcopy(cfg)
     rest.get("fsr", {}).pop("start_state", None)
-    return hashlib.sha256(json.dumps(rest, sort_keys=True).encode()).hexdigest()[:12]
+    return config_hash(rest)
 
 
 def start_state(cfg: dict) -> str:
@@ -288,7 +289,7 @@ def starts_on_both_feet(condition: str, cfg: dict) -> bool:
 
 def with_start_state(cfg: dict, rule: str) -> dict:
     """A copy of the model configuration with ``fsr.start_state = rule``."""
-    out = json.loads(json.dumps(cfg))
+    out = copy.deepcopy(cfg)
     out["fsr"]["start_state"] = rule
     start_state(out)  # validates the name
     return out
