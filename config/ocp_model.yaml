@@ -99,6 +99,11 @@ ocp:
   # a foot at rest at t0 cannot be unloaded in time) and none beat (a): (b) took 40 % of the
   # solver time. null: ipopt.max_iter.
   ds_phase_max_iter: 150
+  # Dismissal of a hopeless (b) start (fsr/progress.py): stopped when its constraint violation
+  # has not once fallen to violation_below within after_iterations. On 2026-12-18 the 12
+  # converged (b) starts of S, Pmid, Ppeak (rules free, foot_at_rest) were all <= 0.014 by
+  # iteration 30, the 18 failed ones never below 8.5. null: no dismissal.
+  ds_phase_dismissal: {after_iterations: 30, violation_below: 1.0}
   baumgarte_per_s: 10.0      # DS acceleration-level constraint stabilisation (0 = none)
   foot_clearance_m: 0.001
   # After lift-off the 1 mm clearance is required as clearance*(1 - exp(-(t - t_lift)/tau)):
