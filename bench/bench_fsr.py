@@ -45,7 +45,7 @@ def bench_fsr(cfg, starts, workers, rules, target_s=None, out_dir=None):
     rows = run_fsr(cfg, workers=workers, n_starts=starts, start_states=list(rules))
     wall = time.perf_counter() - t0
     if out_dir:  # keep the table the timing was measured on
-        from stabmargin.fsr.cli import combine, write_rows
+        from stabmargin.study2.fsr_run import combine, write_rows
         name = "_".join(rules)
         write_rows(rows, Path(out_dir) / name / "batches" / "bench.csv")
         combine([Path(out_dir) / name / "batches" / "bench.csv"], Path(out_dir) / name, cfg)
@@ -107,7 +107,8 @@ def bench_baseline(cfg, cap_s, condition="S_right", cbar=1.0):
     from stabmargin.fsr import guesses as G
     from stabmargin.fsr.collocation import CollocationOCP
     from stabmargin.fsr.conditions import make_condition
-    from stabmargin.fsr.model import Model, params_from_dict
+    from stabmargin.fsr.model import Model
+    from stabmargin.fsr.parameters import params_from_dict
     model = Model(params_from_dict(cfg))
     ocp = CollocationOCP(model, make_condition(condition, cfg), cfg["ocp"])
     q_ref = G.reference_configuration(model, cbar, ocp.cond.initial_contact)
@@ -196,7 +197,7 @@ def main(argv=None):
     ap.add_argument("--fsr-out-dir", default="bench/results/fsr")
     a = ap.parse_args(argv)
     import yaml
-    from stabmargin.fsr.model import read_model_config
+    from stabmargin.fsr.parameters import read_model_config
     overrides = {k: yaml.safe_load(v) for k, v in (o.split("=", 1) for o in a.override)}
     cfg = read_model_config(a.config, overrides)
     res = {}

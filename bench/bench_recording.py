@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 
-from stabmargin.recording import atomic_recording, send_points, send_scalars, time_columns
+from stabmargin.viz.rerun_common import atomic_recording, send_points, send_scalars, time_columns
 
 
 def synthetic(n_frames: int, n_markers: int, rate_hz: float = 100.0, seed: int = 0):

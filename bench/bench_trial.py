@@ -19,10 +19,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from stabmargin.anthropometry import SegmentModel  # noqa: E402
-from stabmargin.io import read_c3d  # noqa: E402
-from stabmargin.landmarks import MarkerSet  # noqa: E402
-from stabmargin.trial import TrialSettings, kinematics, model_series  # noqa: E402
+from stabmargin.kinematics.segments import SegmentModel  # noqa: E402
+from stabmargin.io.c3d import read_c3d  # noqa: E402
+from stabmargin.kinematics.landmarks import MarkerSet  # noqa: E402
+from stabmargin.pipeline.trial import TrialSettings, kinematics, model_series  # noqa: E402
 
 MARKERSET = MarkerSet.from_yaml(ROOT / "config/markersets/plugin_gait.yaml")
 MODEL = SegmentModel.from_yaml(ROOT / "config/segment_models/winter_variants.yaml")
@@ -57,7 +57,7 @@ def with_kinetics_toolkit(path: Path) -> None:
     p = {k: v[:, :3] for k, v in ts.data.items()}
     mid = lambda a, b: 0.5 * (p[a] + p[b])  # noqa: E731
     toward = lambda a, b, d: p[a] + d * (p[b] - p[a]) / np.linalg.norm(p[b] - p[a], axis=1)[:, None]  # noqa: E731
-    from stabmargin.landmarks import harrington_hip_centres
+    from stabmargin.kinematics.landmarks import harrington_hip_centres
     hl, hr = harrington_hip_centres(p["LASI"], p["RASI"], p["LPSI"], p["RPSI"])
     lm = {"head_centre": mid("RFHD", "LBHD"), "neck": mid("C7", "CLAV"), "thorax_low": mid("T10", "STRN"),
           "pelvis_centre": (p["LASI"] + p["RASI"] + p["LPSI"] + p["RPSI"]) / 4, "hip_left": hl,
@@ -85,7 +85,7 @@ def readable_by_ktk(path: Path, tmp: Path) -> Path:
         ktk.read_c3d(str(path), convert_point_unit=True)
         return path
     except Exception:
-        from stabmargin.io import write_c3d
+        from stabmargin.io.c3d import write_c3d
 
         d = read_c3d(path)
         copy = tmp / f"{path.stem}-markers-only.c3d"

@@ -37,7 +37,7 @@ import time
 from pathlib import Path
 
 import yaml
-from stabmargin.sandbox import copy_workflow, workflow_env  # noqa: E402
+from helpers.sandbox import copy_workflow, workflow_env  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent

@@ -12,7 +12,7 @@ DESCRIPTION = """\
 Dynamic stability margins from motion capture (after Inkol 2018).
 
 Every stage of the Snakemake workflow is a subcommand; each reads the same YAML
-configuration (validated against workflow/schemas/config.schema.yaml, defaults filled).
+configuration (validated against stabmargin/schemas/config.schema.yaml, defaults filled).
 Typical order: validate -> process (per participant) -> aggregate -> statistics / fsr -> report.
 """
 
@@ -25,7 +25,7 @@ def _config(args):
 
 def cmd_validate(args) -> None:
     """Validate the configuration and both sheets; print a summary."""
-    from .sheets import load_sheets
+    from stabmargin.io.sheets import load_sheets
 
     cfg = _config(args)
     people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
@@ -36,8 +36,8 @@ def cmd_validate(args) -> None:
 
 def cmd_inspect(args) -> None:
     """Read C3D files and print rate, frames, units and gaps (a quick readability check)."""
-    from .io import read_c3d
-    from .preprocessing import gap_table
+    from stabmargin.io.c3d import read_c3d
+    from stabmargin.kinematics.filtering import gap_table
 
     for path in args.files:
         d = read_c3d(path)
@@ -48,7 +48,7 @@ def cmd_inspect(args) -> None:
 
 def _participant(args):
     """Validated config, the participant's sheet row and its trials (every sheet row checked)."""
-    from .sheets import load_sheets
+    from stabmargin.io.sheets import load_sheets
 
     cfg = _config(args)
     people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
@@ -61,7 +61,7 @@ def _participant(args):
 
 def cmd_process(args) -> None:
     """Run the per-trial chain on every included trial of one participant."""
-    from .batch import process_participant, write_tables
+    from stabmargin.pipeline.participant import process_participant, write_tables
 
     tables = process_participant(*_participant(args))
     out = Path(args.out_dir)
@@ -71,7 +71,7 @@ def cmd_process(args) -> None:
 
 def cmd_record(args) -> None:
     """Write one rerun recording (.rrd) per trial of one participant."""
-    from .trial_recordings import record_participant
+    from stabmargin.viz.participant import record_participant
 
     written = record_participant(*_participant(args), args.out_dir)
     print(f"{args.participant}: {len(written)} recordings -> {args.out_dir}")
@@ -79,15 +79,15 @@ def cmd_record(args) -> None:
 
 def cmd_aggregate(args) -> None:
     """Concatenate per-participant tables into the study-level tables."""
-    from .aggregate import aggregate
+    from stabmargin.pipeline.aggregate import aggregate
 
     aggregate(args.inputs, Path(args.out_dir))
 
 
 def cmd_report(args) -> None:
     """Build the HTML report of a run (methods, tables, figures, recordings, provenance)."""
-    from .report import build_report
-    from .sheets import load_sheets
+    from stabmargin.report.build import build_report
+    from stabmargin.io.sheets import load_sheets
 
     cfg = _config(args)
     _, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"], cfg["dataset"]["root"])
@@ -130,10 +130,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _plugins():
     """Subcommands registered by the stage modules (each imports its heavy dependencies lazily)."""
-    from .cohort.cli import add_parser as cohort
-    from .lateral_cli import add_parser as lateral
-    from .fsr.cli import add_parser as fsr
-    from .study1_cli import add_parser as statistics
+    from stabmargin.cohort.cli import add_parser as cohort
+    from stabmargin.study2.run import add_parser as lateral
+    from stabmargin.study1.run import add_parser as statistics
+    from stabmargin.study2.fsr_run import add_parser as fsr_parser
+
+    def record_fsr(args):  # recordings are a layer above the FSR stage; imported when used
+        from stabmargin.viz.fsr_solutions import record_command
+        return record_command(args)
+
+    def fsr(sub):
+        return fsr_parser(sub, record=record_fsr)
 
     return [cohort, statistics, fsr, lateral]
 

@@ -9,7 +9,20 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+# package data: found wherever the package is installed
+SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "config.schema.yaml"
+CHECKOUT = Path(__file__).resolve().parents[2]
+
+
+def checkout_file(relative: str) -> Path:
+    """A default input file of the repository (``config/...``): the workflow's data files live
+    in the checkout, not in the installed package, so an installed package run outside the
+    checkout must be given the file explicitly."""
+    path = CHECKOUT / relative
+    if not path.is_file():
+        raise FileNotFoundError(f"{relative}: no default outside the stabmargin checkout "
+                                f"(looked in {CHECKOUT}); pass the file explicitly")
+    return path
 
 
 def _with_defaults(validator_class):

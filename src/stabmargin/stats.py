@@ -18,7 +18,6 @@ import pandas as pd
 from scipy import stats as sps
 from scipy.linalg import helmert
 
-from .atomic import write_csv_atomic, write_text_atomic  # noqa: F401 (re-exported)
 
 GG_POLICIES = ("auto", "always", "never")
 

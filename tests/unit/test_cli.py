@@ -7,7 +7,7 @@ from stabmargin.cli import main
 def test_failed_fsr_points_give_exit_status_3(tmp_path):
     """The workflow's fsr_solve rule tells "some points failed" (3, recorded in the CSV) from a
     crash by the exit status, so main must pass the stage's status through."""
-    from stabmargin.fsr.model import default_config_path
+    from stabmargin.fsr.parameters import default_config_path
     cfg = yaml.safe_load(default_config_path().read_text())
     cfg["ocp"]["ipopt"]["max_iter"] = 2
     model = tmp_path / "model.yaml"

@@ -2,14 +2,14 @@ import numpy as np
 import pytest
 import yaml
 
-from stabmargin.anthropometry import SegmentModel
-from stabmargin.batch import process_participant
-from stabmargin.com import variant_coms
-from stabmargin.io import read_c3d
-from stabmargin.landmarks import MarkerSet
-from stabmargin.sheets import load_sheets
-from stabmargin.stability import extrapolated_com, margin_of_stability
-from stabmargin.trial import TrialSettings, kinematics, model_series
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.pipeline.participant import process_participant
+from stabmargin.kinematics.com import variant_coms
+from stabmargin.io.c3d import read_c3d
+from stabmargin.kinematics.landmarks import MarkerSet
+from stabmargin.io.sheets import load_sheets
+from stabmargin.stability.margins import extrapolated_com, margin_of_stability
+from stabmargin.pipeline.trial import TrialSettings, kinematics, model_series
 
 SPEC_TABLE = {  # study1-com-models.md, step 4 (three decimals)
     "NAr": {"head": 0.090, "trunk_1": 0.087, "trunk_2_3": 0.159, "trunk_4": 0.151,

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from stabmargin.io import C3DReadError, parse_axis_map, read_c3d, write_c3d
-from stabmargin.preprocessing import fill_gaps, find_runs
+from stabmargin.io.c3d import C3DReadError, parse_axis_map, read_c3d, write_c3d
+from stabmargin.kinematics.filtering import fill_gaps, find_runs
 
 
 @pytest.mark.parametrize("name", ["Empty.c3d", "badParameterOffset.c3d"])

@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stabmargin.io import MarkerData
-from stabmargin.landmarks import LandmarkResolver, MarkerSet, MarkerSetError, calibrate_clusters, harrington_hip_centres
+from stabmargin.markers import MarkerData
+from stabmargin.kinematics.landmarks import (LandmarkResolver, MarkerSet, MarkerSetError,
+                                             calibrate_clusters, harrington_hip_centres)
 
 SET = MarkerSet(name="t", bos={}, landmarks={
     "knee_medial": {"cluster": {"markers": ["T1", "T2", "T3"], "calibration_marker": "KNM"}},

@@ -2,9 +2,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.lateral import (adjusted_mos, boundary_function, classify_strategy, hof_boundary,
-                                normalised_com, platform_events)
-from stabmargin.preprocessing import central_difference
+from stabmargin.fsr.hof import hof_boundary
+from stabmargin.stability.events import classify_strategy, platform_events
+from stabmargin.study2.analysis import adjusted_mos, boundary_function, normalised_com
+from stabmargin.kinematics.filtering import central_difference
 
 
 def square_wave_velocity(a_m_s2=2.9, v_peak_m_s=0.87, rate_hz=100.0, pre_s=1.0, total_s=3.0):
@@ -78,8 +79,8 @@ def test_strategy_from_the_right_boundary():
 @pytest.mark.parametrize("a_m_s2, v_peak_m_s", [(0.73, 0.22), (1.0, 0.30), (0.96, 0.29), (2.9, 0.87)])
 def test_onset_of_a_filtered_square_wave_platform(a_m_s2, v_peak_m_s):
     """The platform markers go through the 6 Hz filter too: the onset is still found to a frame."""
-    from stabmargin.preprocessing import lowpass
-    from stabmargin.stability import detect_onset
+    from stabmargin.kinematics.filtering import lowpass
+    from stabmargin.stability.events import detect_onset
 
     rate = 100.0
     _, v_true, onset_true, _ = square_wave_velocity(a_m_s2, v_peak_m_s, rate, pre_s=1.03, total_s=4.0)
@@ -90,7 +91,7 @@ def test_onset_of_a_filtered_square_wave_platform(a_m_s2, v_peak_m_s):
 
 
 def test_reading_the_fsr_stage_wide_csv(tmp_path):
-    from stabmargin.lateral import read_continuous_fsr
+    from stabmargin.study2.analysis import read_continuous_fsr
 
     path = tmp_path / "fsr_continuous.csv"
     pd.DataFrame({"cbar": [0.0, 0.5, 1.0], "l_B_m": 0.443, "Hof": [0.0, -0.2215, -0.443],

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from stabmargin.preprocessing import (butterworth_coefficients, central_difference, fill_gaps,
-                                      find_runs, gap_table, lowpass)
+from stabmargin.kinematics.filtering import (butterworth_coefficients, central_difference,
+                                             fill_gaps, find_runs, gap_table, lowpass)
 
 
 @pytest.mark.parametrize("order", [2, 4, 6, 8])

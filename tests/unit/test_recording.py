@@ -6,9 +6,11 @@ import pytest
 import rerun as rr
 from rerun.chunk import RrdReader
 
-from stabmargin import recording, recording_trial
-from stabmargin.recording import (SIX_BODY_LINKS, bos_convex_hull, verify_rrd,
-                                  write_fsr_recording, write_trial_recording)
+from stabmargin.viz.fsr import SIX_BODY_LINKS, write_fsr_recording
+from stabmargin.stability.margins import bos_convex_hull
+from stabmargin.viz.rerun_common import verify_rrd
+from stabmargin.viz import trial as recording_trial
+from stabmargin.viz.trial import write_trial_recording
 
 N, RATE, FIRST = 120, 100.0, 7
 LABELS = ["LHEE", "LTOE", "RHEE", "RTOE", "HEAD top"]  # a space needs escaping
@@ -237,12 +239,6 @@ def test_convex_hull_ignores_interior_and_nan():
     area = 0.5 * np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
     assert area == pytest.approx(1.0)  # counter-clockwise, positive
     assert np.isnan(bos_convex_hull(square[:, :2])).all()  # < 3 points: no BoS
-
-
-def test_reexports_resolve():
-    assert recording.write_trial_recording is recording_trial.write_trial_recording
-    with pytest.raises(AttributeError):
-        recording.no_such_name
 
 
 def test_optional_parts_may_be_absent(tmp_path):

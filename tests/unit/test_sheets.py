@@ -1,6 +1,6 @@
 import pytest
 
-from stabmargin.sheets import SheetError, load_sheets
+from stabmargin.io.sheets import SheetError, load_sheets
 
 PEOPLE = "participant\tsex\tage_y\theight_m\tmass_kg\ttrochanteric_height_m\tnotes\nP01\tF\t22\t1.70\t65\t\t\n"
 HEADER = "participant\ttrial\tfile\tcondition\tdirection\tmagnitude\tinclude\treason\n"

@@ -6,9 +6,10 @@ from scipy import stats as sps
 from scipy.linalg import helmert
 from statsmodels.stats.anova import AnovaRM
 
+from stabmargin.io.tables import write_csv_atomic
 from stabmargin.stats import (case_ids, complete_cases, exclude_outliers, format_f,
                               mixed_anova, mixed_posthoc, pairwise_bonferroni,
-                              rm_anova_oneway, run_mixed_design, write_csv_atomic)
+                              rm_anova_oneway, run_mixed_design)
 
 LEVELS = ["WFM", "NAr", "HTP", "CoMp"]
 

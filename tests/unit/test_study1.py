@@ -4,9 +4,9 @@ import pandas as pd
 import pytest
 from statsmodels.stats.anova import AnovaRM
 
-from stabmargin import study1
-from stabmargin.study1_figures import figure_4_1, figure_4_2
-from stabmargin.study1_tables import table_4_2, table_4_3
+from stabmargin.study1 import analysis as study1
+from stabmargin.study1.figures import figure_4_1, figure_4_2
+from stabmargin.study1.tables import table_4_2, table_4_3
 
 MODELS = ["WFM", "NAr", "HTP", "CoMp"]
 DIRECTIONS = ["forward", "backward", "left", "right"]
@@ -261,9 +261,9 @@ def test_sphericity_alpha_is_a_config_key_that_reaches_the_anovas(root):
     statistics (rm_anova_oneway tests Mauchly's p against it: test_stats)."""
     import yaml
 
-    from stabmargin.anthropometry import SegmentModel
+    from stabmargin.kinematics.segments import SegmentModel
     from stabmargin.config import validate_config
-    from stabmargin.study1_cli import statistics_options
+    from stabmargin.study1.run import statistics_options
     cfg = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()))
     assert cfg["statistics"]["sphericity_alpha"] == 0.05
     cfg["statistics"]["sphericity_alpha"] = 0.2

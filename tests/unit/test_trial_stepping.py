@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from stabmargin.trial import stepping
+from stabmargin.pipeline.trial import stepping
 
 
 def feet(max_left, final_left, max_right, final_right):

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from stabmargin.sandbox import copy_workflow, workflow_env
+from helpers.sandbox import copy_workflow, workflow_env
 
 BIN = Path(sys.executable).parent
 ENV = workflow_env()

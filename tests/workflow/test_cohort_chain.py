@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.batch import process_participant
+from stabmargin.pipeline.participant import process_participant
 from stabmargin.config import validate_config
-from stabmargin.sheets import load_sheets
+from stabmargin.io.sheets import load_sheets
 
 N_PARTICIPANTS = 2
 
@@ -63,7 +63,7 @@ def test_detected_onset_within_two_frames_of_the_truth(cohort, processed):
 
 
 def test_strategy_from_kinematics_agrees_with_the_truth(cohort, processed):
-    from stabmargin.lateral import trial_strategy
+    from stabmargin.study2.analysis import trial_strategy
 
     truth = pd.read_csv(cohort / "truth" / "trials_truth.tsv", sep="\t", dtype={"participant": str})
     truth = truth.set_index(["participant", "trial"])["strategy"].str.lower()

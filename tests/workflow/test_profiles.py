@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from stabmargin.sandbox import copy_workflow, workflow_env
+from helpers.sandbox import copy_workflow, workflow_env
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent

@@ -9,9 +9,9 @@ from urllib.parse import unquote, urlparse
 import pytest
 import yaml
 
-from stabmargin.anthropometry import SegmentModel
+from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.config import validate_config
-from stabmargin.report import methods_text
+from stabmargin.report.build import methods_text
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",

@@ -24,7 +24,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from stabmargin.sandbox import copy_workflow, workflow_env
+from helpers.sandbox import copy_workflow, workflow_env
 
 pytestmark = pytest.mark.slurm
 

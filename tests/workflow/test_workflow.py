@@ -5,7 +5,7 @@ import sys
 
 import pandas as pd
 
-from stabmargin.recording import verify_rrd
+from stabmargin.viz.rerun_common import verify_rrd
 
 from .conftest import ENV, snakemake
 
@@ -29,7 +29,7 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
 def test_fsr_jobs_are_the_packages_warm_start_chains(workdir):
     """One fsr_solve job per chain of stabmargin.fsr.sweep.fsr_chains, the double-support ones
     once per start-state rule, the single-support ones (S', S'') once."""
-    from stabmargin.fsr.model import load_params
+    from stabmargin.fsr.parameters import load_params
     from stabmargin.fsr.sweep import fsr_chains, starts_on_both_feet
     cfg = load_params().raw
     out = snakemake(workdir, "-n", "--configfile", "config/config.yaml").stdout

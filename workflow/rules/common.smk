@@ -5,9 +5,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 
 from stabmargin.config import config_hash, participant_ids, validate_config
-from stabmargin.sheets import load_sheets
+from stabmargin.io.sheets import load_sheets
 
-config.update(validate_config(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml"))
+config.update(validate_config(config))  # the package's schema (stabmargin/schemas)
 
 RESULTS = config["results_dir"]
 REPORTS = config["reports_dir"]

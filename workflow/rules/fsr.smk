@@ -6,7 +6,7 @@
 # read the CSVs and never recompute them.
 # The chains come from the package (stabmargin.fsr.sweep.fsr_chains, the same split that
 # `fsr run` schedules) for the run's resolved model file, so the two cannot drift apart.
-from stabmargin.fsr.model import read_model_config
+from stabmargin.fsr.parameters import read_model_config
 from stabmargin.fsr.sweep import fsr_chains, starts_on_both_feet
 
 START_STATES = config["fsr"]["start_states"]

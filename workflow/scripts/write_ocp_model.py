@@ -4,8 +4,8 @@ from pathlib import Path
 
 import yaml
 
-from stabmargin.atomic import write_text_atomic
-from stabmargin.fsr.model import read_model_config
+from stabmargin.io.tables import write_text_atomic
+from stabmargin.fsr.parameters import read_model_config
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (injected by the script directive)
 cfg = read_model_config(snakemake.input.model, dict(snakemake.params.overrides))  # noqa: F821

@@ -18,9 +18,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ..anthropometry import SegmentModel
-from ..com import segment_coms, whole_body_com
-from ..io import write_c3d
+from stabmargin.config import CHECKOUT
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.kinematics.com import segment_coms, whole_body_com
+from stabmargin.io.c3d import write_c3d
 from . import artefacts
 from .arms import arm_angles
 from .design import Participant, Trial, build
@@ -29,9 +30,8 @@ from .simulate import simulate
 from .skeleton import MOTION_MARKERS, STATIC_ONLY_MARKERS, Pose, compose
 from .waveforms import platform_motion
 
-ROOT = Path(__file__).resolve().parents[3]
-DEFAULT_CONFIG = ROOT / "config" / "cohort.yaml"
-DEFAULT_SEGMENTS = ROOT / "config" / "segment_models" / "winter_variants.yaml"
+DEFAULT_CONFIG = CHECKOUT / "config" / "cohort.yaml"
+DEFAULT_SEGMENTS = CHECKOUT / "config" / "segment_models" / "winter_variants.yaml"
 BOS = {"left": ["LHEE", "LMT5", "LTOE"], "right": ["RHEE", "RMT5", "RTOE"]}
 
 

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..anthropometry import SegmentModel
-from ..com import segment_coms
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.kinematics.com import segment_coms
 from .body import GYRATION, Body
 from .chain import Chain
 from .skeleton import compose, neutral_pose

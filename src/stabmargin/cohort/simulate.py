@@ -5,12 +5,13 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from ..anthropometry import SegmentModel
+from stabmargin.kinematics.segments import SegmentModel
 from .chain import GRAVITY_MPS2, Chain
 from .control import feedforward, ss_equilibrium
 from .design import Trial
 from .dynamics import simulate_frontal, simulate_sagittal
-from .models import FRONTAL_JOINTS, frontal_chain, frontal_rest_angles, sagittal_chain, selection_matrix
+from .models import (FRONTAL_JOINTS, frontal_chain, frontal_rest_angles, sagittal_chain,
+                     selection_matrix)
 from .waveforms import platform_motion
 
 

@@ -22,7 +22,8 @@ from . import guesses as G
 from .collocation import CollocationOCP
 from .conditions import make_condition
 from .hof import hof_boundary
-from .model import Model, params_from_dict
+from .model import Model
+from .parameters import params_from_dict
 from .rules import START_STATES
 from .verify import explicit_defects
 

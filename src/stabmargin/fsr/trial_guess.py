@@ -9,10 +9,7 @@ is the platform's lateral displacement from the window's first frame.
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-import pandas as pd
 
 from .collocation import CollocationOCP
 from .guesses import posture_path_guess, resample_to_mesh
@@ -56,25 +53,6 @@ def model_coordinates(hip_right, hip_left, ankle_right, ankle_left, ankle_left_m
     q = np.column_stack([p_x, phi1, phi2, phi3, phi4])
     q[:, 1:] = np.unwrap(q[:, 1:], axis=0)
     return q
-
-
-def write_trial_coordinates(t_s: np.ndarray, q: np.ndarray, path: str | Path) -> pd.DataFrame:
-    from ..atomic import write_csv_atomic
-    df = pd.DataFrame(np.column_stack([t_s, q]), columns=COLUMNS)
-    write_csv_atomic(df, path)
-    return df
-
-
-def read_trial_coordinates(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
-    """(t_s (n,), q (n, 5)) from a file written by ``write_trial_coordinates``."""
-    df = pd.read_csv(path)
-    missing = [c for c in COLUMNS if c not in df.columns]
-    if missing:
-        raise ValueError(f"{path}: not a trial-coordinates file (missing {', '.join(missing)})")
-    bad = df.index[~np.isfinite(df[COLUMNS].to_numpy()).all(axis=1)]
-    if len(bad):
-        raise ValueError(f"{path}: non-finite values in rows {list(bad[:10])}")
-    return df["time_s"].to_numpy(), df[COLUMNS[1:]].to_numpy()
 
 
 def trial_guess(ocp: CollocationOCP, t_s: np.ndarray, q: np.ndarray, q_ref: np.ndarray,

@@ -6,7 +6,7 @@ import hashlib
 
 import numpy as np
 
-from stabmargin.anthropometry import SegmentModel
+from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.cohort.design import build
 from stabmargin.cohort.generate import DEFAULT_SEGMENTS, generate
 from stabmargin.cohort.simulate import simulate

@@ -5,13 +5,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.anthropometry import SegmentModel
-from stabmargin.cohort.generate import DEFAULT_SEGMENTS, ROOT
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.cohort.generate import DEFAULT_SEGMENTS
+from stabmargin.config import CHECKOUT as ROOT
 from stabmargin.cohort.skeleton import MOTION_MARKERS, PLATFORM_MARKERS, STATIC_ONLY_MARKERS
-from stabmargin.com import variant_coms
-from stabmargin.io import read_c3d
-from stabmargin.landmarks import LandmarkResolver, MarkerSet, calibrate_clusters
-from stabmargin.preprocessing import central_difference, fill_gaps, lowpass
+from stabmargin.kinematics.com import variant_coms
+from stabmargin.io.c3d import read_c3d
+from stabmargin.kinematics.landmarks import LandmarkResolver, MarkerSet, calibrate_clusters
+from stabmargin.kinematics.filtering import central_difference, fill_gaps, lowpass
 
 MARKERSET = MarkerSet.from_yaml(ROOT / "config" / "markersets" / "thesis.yaml")
 MODEL = SegmentModel.from_yaml(DEFAULT_SEGMENTS)

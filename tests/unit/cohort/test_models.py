@@ -3,7 +3,7 @@ the textbook double pendulum."""
 import numpy as np
 import pytest
 
-from stabmargin.anthropometry import SegmentModel
+from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.cohort.body import Body
 from stabmargin.cohort.chain import Chain, accelerations, point, point_jacobian, rk4_step
 from stabmargin.cohort.generate import DEFAULT_SEGMENTS

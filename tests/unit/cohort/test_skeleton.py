@@ -2,10 +2,10 @@
 import numpy as np
 
 from stabmargin.cohort.body import Body
-from stabmargin.cohort.generate import ROOT
+from stabmargin.config import CHECKOUT as ROOT
 from stabmargin.cohort.skeleton import compose, knee_by_ik, neutral_pose
-from stabmargin.io import MarkerData
-from stabmargin.landmarks import LandmarkResolver, MarkerSet, calibrate_clusters
+from stabmargin.markers import MarkerData
+from stabmargin.kinematics.landmarks import LandmarkResolver, MarkerSet, calibrate_clusters
 
 MARKERSET = MarkerSet.from_yaml(ROOT / "config" / "markersets" / "thesis.yaml")
 

@@ -4,8 +4,8 @@ import argparse
 import pandas as pd
 import pytest
 
-from stabmargin.fsr import cli
-from stabmargin.fsr.model import default_config_path, load_params, read_model_config
+from stabmargin.study2 import fsr_run as cli
+from stabmargin.fsr.parameters import default_config_path, load_params, read_model_config
 from stabmargin.fsr.sweep import model_hash, solve_condition, with_start_state
 
 

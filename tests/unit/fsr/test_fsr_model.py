@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from stabmargin.fsr.model import UPRIGHT, Dynamics, Model, load_params
+from stabmargin.fsr.model import UPRIGHT, Dynamics, Model
+from stabmargin.fsr.parameters import load_params
 
 
 @pytest.fixture(scope="module")
@@ -103,7 +104,7 @@ def test_energy_conserved_undamped_unactuated(model, mode):
 def test_omega0_rules_follow_their_definitions():
     """ω0² ℓ = g for each derived rule, with ℓ from the (overridden) body; the stated value is
     the thesis' Table 6.1 and ignores the body."""
-    from stabmargin.fsr.model import read_model_config
+    from stabmargin.fsr.parameters import read_model_config
     from stabmargin.fsr.rules import omega0_per_s
     for height in (1.80, 1.60):
         cfg = read_model_config(None, {"body.height_m": height})

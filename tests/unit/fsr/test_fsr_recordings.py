@@ -3,11 +3,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.fsr.cli import save_solutions
+from stabmargin.study2.fsr_run import save_solutions
 from stabmargin.fsr.sweep import solve_condition
-from stabmargin.fsr.model import Model, load_params
-from stabmargin.fsr.recordings import record_solutions, solution_arrays
-from stabmargin.recording import verify_rrd
+from stabmargin.fsr.model import Model
+from stabmargin.fsr.parameters import load_params
+from stabmargin.viz.fsr_solutions import record_solutions, solution_arrays
+from stabmargin.viz.rerun_common import verify_rrd
 
 
 @pytest.fixture(scope="module")

@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stabmargin.fsr import cli
+from stabmargin.study2 import fsr_run as cli
 from stabmargin.fsr.sweep import (continuous_fsr, fsr_chains, fsr_tasks, hof_boundary,
                                 plan_starts, run_fsr, solve_condition)
 from stabmargin.fsr.guesses import resample_to_mesh
-from stabmargin.fsr.model import load_params
+from stabmargin.fsr.parameters import load_params
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,8 @@ from stabmargin.fsr import guesses as G
 from stabmargin.fsr.collocation import CollocationOCP
 from stabmargin.fsr.conditions import make_condition
 from stabmargin.fsr.sweep import _run_start
-from stabmargin.fsr.model import Model, load_params
+from stabmargin.fsr.model import Model
+from stabmargin.fsr.parameters import load_params
 
 
 def mirror_q(q):

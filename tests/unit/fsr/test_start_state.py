@@ -7,7 +7,8 @@ from stabmargin.fsr import guesses as G
 from stabmargin.fsr.collocation import START_STATES, CollocationOCP
 from stabmargin.fsr.conditions import make_condition
 from stabmargin.fsr.sweep import _run_start
-from stabmargin.fsr.model import Model, load_params
+from stabmargin.fsr.model import Model
+from stabmargin.fsr.parameters import load_params
 
 INITIAL_VELOCITY_ROWS = {"free": {}, "lift_only": {"v0_no_slide": 1, "v0_edges_up": 2},
                          "foot_at_rest": {"v0_foot_at_rest": 3}}

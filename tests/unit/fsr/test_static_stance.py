@@ -3,7 +3,8 @@ thesis' 1.29 N·m/kg hip abduction (it cannot hold the pelvis level, but it need
 import numpy as np
 
 from stabmargin.fsr.guesses import static_stance
-from stabmargin.fsr.model import Dynamics, Model, load_params
+from stabmargin.fsr.model import Dynamics, Model
+from stabmargin.fsr.parameters import load_params
 
 
 def test_static_single_stance_inside_the_ranges_of_motion():

@@ -7,7 +7,8 @@ from stabmargin.fsr import guesses as G
 from stabmargin.fsr.collocation import TERMINALS, CollocationOCP
 from stabmargin.fsr.conditions import make_condition
 from stabmargin.fsr.sweep import _run_start
-from stabmargin.fsr.model import Dynamics, Model, load_params
+from stabmargin.fsr.model import Dynamics, Model
+from stabmargin.fsr.parameters import load_params
 
 
 @pytest.fixture(scope="module")

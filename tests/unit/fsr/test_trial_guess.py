@@ -6,9 +6,10 @@ import pytest
 from stabmargin.fsr import guesses as G
 from stabmargin.fsr.collocation import CollocationOCP
 from stabmargin.fsr.conditions import make_condition
-from stabmargin.fsr.model import UPRIGHT, Model, load_params
-from stabmargin.fsr.trial_guess import (model_coordinates, read_trial_coordinates, trial_guess,
-                                        write_trial_coordinates)
+from stabmargin.fsr.model import UPRIGHT, Model
+from stabmargin.fsr.parameters import load_params
+from stabmargin.fsr.trial_guess import model_coordinates, trial_guess
+from stabmargin.study2.fsr_trial import read_trial_coordinates, write_trial_coordinates
 
 
 def skeleton(n=5, lean_rad=0.0, left_sign=1.0, platform_shift_m=0.0):

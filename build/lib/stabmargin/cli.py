@@ -1,0 +1,157 @@
+"""Command-line interface: every workflow stage runs without Snakemake.
+
+    python -m stabmargin --help
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+DESCRIPTION = """\
+Dynamic stability margins from motion capture (after Inkol 2018).
+
+Every stage of the Snakemake workflow is a subcommand; each reads the same YAML
+configuration (validated against stabmargin/schemas/config.schema.yaml, defaults filled).
+Typical order: validate -> process (per participant) -> aggregate -> statistics / fsr -> report.
+"""
+
+
+def _config(args):
+    from .config import load_config
+
+    return load_config(args.config)
+
+
+def cmd_validate(args) -> None:
+    """Validate the configuration and both sheets; print a summary."""
+    from stabmargin.io.sheets import load_sheets
+
+    cfg = _config(args)
+    people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
+                                 cfg["dataset"]["root"])
+    print(f"ok: {len(people)} participants, {len(trials)} trials "
+          f"({int(trials['include'].sum())} included)")
+
+
+def cmd_inspect(args) -> None:
+    """Read C3D files and print rate, frames, units and gaps (a quick readability check)."""
+    from stabmargin.io.c3d import read_c3d
+    from stabmargin.kinematics.filtering import gap_table
+
+    for path in args.files:
+        d = read_c3d(path)
+        gaps = gap_table(d.points_m, d.labels, d.first_frame)
+        print(f"{path}: {d.n_frames} frames at {d.rate_hz:g} Hz, first frame {d.first_frame}, "
+              f"{len(d.labels)} points, units {d.meta['units_in_file']}, {len(gaps)} gaps")
+
+
+def _participant(args):
+    """Validated config, the participant's sheet row and its trials (every sheet row checked)."""
+    from stabmargin.io.sheets import load_sheets
+
+    cfg = _config(args)
+    people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
+                                 cfg["dataset"]["root"])
+    row = people[people["participant"] == args.participant]
+    if row.empty:
+        raise ValueError(f"participant '{args.participant}' is not in {cfg['dataset']['participants']}")
+    return cfg, row.iloc[0], trials[trials["participant"] == args.participant]
+
+
+def cmd_process(args) -> None:
+    """Run the per-trial chain on every included trial of one participant."""
+    from stabmargin.pipeline.participant import process_participant, write_tables
+
+    tables = process_participant(*_participant(args))
+    out = Path(args.out_dir)
+    write_tables(tables, {k: out / f"{k}.parquet" for k in tables})
+    print(f"{args.participant}: {tables['qc'].shape[0]} trials processed -> {out}")
+
+
+def cmd_record(args) -> None:
+    """Write one rerun recording (.rrd) per trial of one participant."""
+    from stabmargin.viz.participant import record_participant
+
+    written = record_participant(*_participant(args), args.out_dir)
+    print(f"{args.participant}: {len(written)} recordings -> {args.out_dir}")
+
+
+def cmd_aggregate(args) -> None:
+    """Concatenate per-participant tables into the study-level tables."""
+    from stabmargin.pipeline.aggregate import aggregate
+
+    aggregate(args.inputs, Path(args.out_dir))
+
+
+def cmd_report(args) -> None:
+    """Build the HTML report of a run (methods, tables, figures, recordings, provenance)."""
+    from stabmargin.report.build import build_report
+    from stabmargin.io.sheets import load_sheets
+
+    cfg = _config(args)
+    _, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"], cfg["dataset"]["root"])
+    inputs = [Path(p) for p in trials["path"]]
+    index = build_report(cfg, cfg["results_dir"], cfg["reports_dir"], inputs)
+    print(f"report: {index}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m stabmargin", description=DESCRIPTION,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def add(name, func, help_text):
+        p = sub.add_parser(name, help=help_text, description=func.__doc__)
+        p.set_defaults(func=func)
+        return p
+
+    p = add("validate", cmd_validate, "check the configuration and the participant and trial sheets")
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    p = add("inspect", cmd_inspect, "read C3D files and report rate, frames, units, gaps")
+    p.add_argument("files", nargs="+", help="C3D files")
+    p = add("process", cmd_process, "per-trial chain for one participant (fill, filter, CoM, xCoM, MoS)")
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    p.add_argument("--participant", required=True, help="participant id of the sheet")
+    p.add_argument("--out-dir", required=True, help="folder for timeseries/outcomes/qc/gaps/quiet.parquet")
+    p = add("record", cmd_record, "rerun recordings (.rrd) of every trial of one participant")
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    p.add_argument("--participant", required=True, help="participant id of the sheet")
+    p.add_argument("--out-dir", required=True, help="folder for <trial>.rrd")
+    p = add("aggregate", cmd_aggregate, "concatenate per-participant tables into study tables")
+    p.add_argument("--out-dir", required=True, help="study folder, e.g. results/study1")
+    p.add_argument("inputs", nargs="+", help="per-participant folders written by `process`")
+    p = add("report", cmd_report, "HTML report of a run into reports_dir/index.html")
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    for register in _plugins():
+        register(sub)
+    return parser
+
+
+def _plugins():
+    """Subcommands registered by the stage modules (each imports its heavy dependencies lazily)."""
+    from stabmargin.cohort.cli import add_parser as cohort
+    from stabmargin.study2.run import add_parser as lateral
+    from stabmargin.study1.run import add_parser as statistics
+    from stabmargin.study2.fsr_run import add_parser as fsr_parser
+
+    def record_fsr(args):  # recordings are a layer above the FSR stage; imported when used
+        from stabmargin.viz.fsr_solutions import record_command
+        return record_command(args)
+
+    def fsr(sub):
+        return fsr_parser(sub, record=record_fsr)
+
+    return [cohort, statistics, fsr, lateral]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        code = args.func(args)
+    except (ValueError, KeyError, OSError) as exc:
+        # str(KeyError) adds quotes around the message; other messages keep theirs
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
+        print(f"error: {message}", file=sys.stderr)
+        return 1
+    return int(code or 0)  # a stage's own status, e.g. 3 = `fsr solve` with failed points

@@ -1,0 +1,246 @@
+"""Forward simulation of the sagittal and frontal models under platform acceleration.
+
+Fixed-step classical Runge–Kutta (``dt``, default 2 ms) with joint torques held over a step
+(a 500 Hz sampled controller); feedback uses the state one sensorimotor delay earlier.
+
+Frontal modes (per trial): 0 double support; 1 single-support counterbalance on the right
+foot (entered when the left-foot normal force would become negative); 2 reactive crossover
+step of the left leg (entered when the extrapolated CoM passes the right foot's lateral edge
+by more than the participant's counterbalance capacity); 3 double support after landing.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .chain import GRAVITY_MPS2, Chain, accelerations, point, point_jacobian, rk4_step
+from .control import delayed_pd, xcom
+from .models import FRONTAL_JOINTS, SAGITTAL_JOINTS, selection_matrix
+
+DS, SS, SWING, LANDED = 0, 1, 2, 3
+
+
+@dataclass
+class Run:
+    """Sampled output of a simulation: states (B, n_out, n) and per-trial events (step index
+    counted from the first recorded step, −1 when the event did not happen)."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    extra: dict
+
+
+def _delayed(hist: np.ndarray, k: int, delay: np.ndarray) -> np.ndarray:
+    return hist[np.maximum(k - delay, 0), np.arange(hist.shape[1])]
+
+
+def simulate_sagittal(chain: Chain, acc: np.ndarray, noise: np.ndarray, g: dict, dt: float,
+                      decim: int, start: int) -> Run:
+    """Ankle/hip double pendulum with delayed PD about a forward-leaning equilibrium.
+
+    Parameters
+    ----------
+    chain : batched sagittal chain (B trials).
+    acc : (B, n_steps) platform acceleration along x averaged over each step (m/s²).
+    noise : (B, n_steps, 2) ankle and hip disturbance torques (N m).
+    g : gains, each (B,) or (B, 2): ``q_eq``, ``kp``, ``kd``, ``k_pas``, ``b_pas`` (per joint),
+        ``delay`` (steps), ``cop_front``, ``cop_back`` (m, CoP limits ahead of/behind the ankle).
+    """
+    s = selection_matrix(SAGITTAL_JOINTS, 2)
+    q_eq = g["q_eq"]
+    bias0 = chain.bias_forces(q_eq, np.zeros_like(q_eq), np.zeros(len(q_eq)))
+    tau_ff = np.linalg.solve(np.broadcast_to(s.T, (len(q_eq), 2, 2)), -bias0[..., None])[..., 0]
+    ref = q_eq @ s.T
+    weight = chain.mass_kg.sum(-1) * GRAVITY_MPS2
+    n_steps = acc.shape[1]
+    hist = np.zeros((n_steps + 1, len(q_eq), 4))
+    q, qd = q_eq.copy(), np.zeros_like(q_eq)
+    for k in range(n_steps):
+        hist[k] = np.concatenate([q, qd], 1)
+        xd = _delayed(hist, k, g["delay"])
+        tau = tau_ff + noise[:, k] + delayed_pd(xd[:, :2] @ s.T, xd[:, 2:] @ s.T, q @ s.T,
+                                                qd @ s.T, ref, g["kp"], g["kd"], g["k_pas"],
+                                                g["b_pas"])
+        tau[:, 0] = np.clip(tau[:, 0], -weight * g["cop_front"], weight * g["cop_back"])
+        gen = tau @ s
+        a_k = acc[:, k]
+        q, qd, _ = rk4_step(lambda q_, v_: accelerations(
+            chain.mass_matrix(q_), chain.bias_forces(q_, v_, a_k) + gen), q, qd, dt)
+    hist[n_steps] = np.concatenate([q, qd], 1)
+    out = hist[start::decim]
+    return Run(np.transpose(out[..., :2], (1, 0, 2)), np.transpose(out[..., 2:], (1, 0, 2)), {})
+
+
+class FrontalSim:
+    """State machine and controllers of the frontal model for a batch of trials.
+
+    Double support: delayed PD on all five joints plus intrinsic visco-elasticity, ankle
+    torques limited by the centre of pressure staying under each foot. Single support
+    (counterbalance): intrinsic impedance of the hips and lumbar joint toward a reference
+    posture that the delayed extrapolated-CoM error shifts (trunk leans and the free leg
+    abducts toward the side away from the fall), plus a delayed ankle torque on the same error.
+    Step: the free leg shortens (knee flexion) and swings to a landing point beyond the
+    extrapolated CoM; it lands when its ankle reaches the platform.
+    """
+
+    def __init__(self, chain: Chain, ankle_amp: np.ndarray, q0: np.ndarray, g: dict, dt: float):
+        self.chain, self.amp0, self.g, self.dt = chain, ankle_amp, g, dt
+        self.amp = ankle_amp.copy()
+        self.s = selection_matrix(FRONTAL_JOINTS, 4)
+        b = q0.shape[0]
+        self.weight = chain.mass_kg.sum(-1) * GRAVITY_MPS2
+        self.omega0 = np.sqrt(GRAVITY_MPS2 / chain.com(q0)[1])
+        self.mode = np.zeros(b, int)
+        self.pin = np.stack(point(ankle_amp, q0), axis=1)
+        self.ref = q0 @ self.s.T
+        self.lam = np.stack([np.zeros(b), 0.5 * self.weight], axis=1)
+        self.target = np.zeros(b)
+        self.events = {k: np.full(b, -1) for k in ("liftoff", "decision", "touchdown")}
+        self.xcom_min = np.full(b, np.inf)
+
+    def torques(self, q, qd, xd, noise):
+        """Joint torques (B, 5) for the current modes."""
+        g, s = self.g, self.s
+        rel, reld, rel_d, reld_d = q @ s.T, qd @ s.T, xd[:, :4] @ s.T, xd[:, 4:] @ s.T
+        tau_ds = noise + delayed_pd(rel_d, reld_d, rel, reld, self.ref, g["kp"], g["kd"],
+                                    g["k_pas"], g["b_pas"])
+        half = 0.5 * g["foot_width"]
+        fz_l = np.clip(self.lam[:, 1], 0, None)
+        fz_r = np.clip(self.weight - self.lam[:, 1], 0, None)
+        tau_ds[:, 0] = np.clip(tau_ds[:, 0], -fz_r * half, fz_r * half)
+        tau_ds[:, 4] = np.clip(tau_ds[:, 4], -fz_l * half, fz_l * half)
+        tau_ss = np.zeros_like(tau_ds)
+        err = xcom(self.chain, xd[:, :4], xd[:, 4:], self.omega0)
+        ref = g["x_eq"] @ s[:4].T
+        ref[:, 2] += np.clip(-g["cb_trunk"] * err, -g["trunk_limit"], g["trunk_limit"])
+        ref[:, 3] += np.clip(g["cb_leg"] * err, -g["leg_limit"], g["leg_limit"])
+        tau_ss[:, 1:4] = (g["tau_ff"][:, 1:] + noise[:, 1:4] - g["ss_k"] * (rel[:, 1:4] - ref[:, 1:])
+                          - g["ss_b"] * reld[:, 1:4])
+        tau_ss[:, 0] = g["tau_ff"][:, 0] - g["ankle_k"] * err - g["ankle_d"] * xd[:, 4] + noise[:, 0]
+        swing = self.mode == SWING
+        tau_sw = -g["kp_swing"] * (xd[:, 3] - self._swing_angle(xd)) - g["kd_swing"] * xd[:, 7]
+        tau_ss[swing, 3] = tau_sw[swing]
+        tau_ss[:, 0] = np.clip(tau_ss[:, 0], -self.weight * half, self.weight * half)
+        tau_ss[:, 1:4] = np.clip(tau_ss[:, 1:4], -g["hip_max"][:, None], g["hip_max"][:, None])
+        double = np.isin(self.mode, (DS, LANDED))[:, None]
+        return np.where(double, tau_ds, tau_ss)
+
+    def _swing_angle(self, xd):
+        """Left-leg angle that puts the left ankle at the landing target (rad)."""
+        q = xd[:, :4]
+        hip_y = point(self.amp[:, :3], q[:, :3])[0]
+        arm = self.amp[:, 3]
+        ratio = np.clip((self.target - hip_y) / np.abs(arm), -0.9, 0.9)
+        return np.angle(np.exp(1j * (np.pi - np.arcsin(ratio) - np.angle(arm))))
+
+    def shorten(self, k):
+        """Set the swing leg's effective length (knee flexion) for step ``k``."""
+        since = (k - self.events["decision"]) * self.dt
+        frac = np.where(self.mode == SWING, np.sin(np.pi * np.clip(since / self.g["swing_time"], 0, 1)), 0)
+        scale = 1.0 - frac * self.g["swing_lift"] / np.abs(self.amp0[:, 3])
+        self.amp = self.amp0.copy()
+        self.amp[:, 3] *= scale
+        self.chain_now = Chain(self.chain.mass_kg, self.chain.inertia_kgm2, self.chain.amp.copy(),
+                               self.chain.rot)
+        self.chain_now.amp[:, 3, 3] *= scale
+
+    def deriv(self, gen, acc):
+        active = np.isin(self.mode, (DS, LANDED))
+        chain, w = self.chain_now, self.g["baum"][:, None]
+
+        def f(q, qd):
+            jac, jdq = point_jacobian(self.amp, q, qd)
+            pos = np.stack(point(self.amp, q), axis=1)
+            vel = np.einsum("bij,bj->bi", jac, qd)
+            gamma = -jdq - 2 * w * vel - w ** 2 * (pos - self.pin)
+            return accelerations(chain.mass_matrix(q), chain.bias_forces(q, qd, acc) + gen,
+                                 jac, gamma, active)
+        return f
+
+    def events_after(self, k, q, qd, xd):
+        """Mode switches after step ``k`` (lift-off, step decision, touchdown)."""
+        g = self.g
+        lift = (self.mode == DS) & (self.lam[:, 1] < 0)
+        self.mode[lift], self.events["liftoff"][lift] = SS, k
+        xc = xcom(self.chain, xd[:, :4], xd[:, 4:], self.omega0)
+        self.xcom_min = np.minimum(self.xcom_min, np.where(self.mode == SS, xc, np.inf))
+        fail = (self.mode == SS) & (xc < -0.5 * g["foot_width"] - g["capacity"])
+        self.target[fail] = np.clip(xc[fail] - g["step_margin"][fail], -g["step_max"][fail],
+                                    -g["step_min"][fail])
+        self.mode[fail], self.events["decision"][fail] = SWING, k
+        ankle_y, ankle_z = point(self.amp, q)
+        since = (k - self.events["decision"]) * self.dt
+        down = ((ankle_z <= 0.0) | (ankle_y <= self.target + 0.02)) & (since > 0.5 * g["swing_time"])
+        land = (self.mode == SWING) & (down | (since > g["swing_time"] + 0.1))
+        airborne = (k - self.events["liftoff"]) * self.dt
+        land |= (self.mode == SS) & (ankle_z <= 0.0) & (airborne > g["min_airborne"])
+        if land.any():
+            self.mode[land], self.events["touchdown"][land] = LANDED, k
+            self.pin[land] = np.stack([ankle_y, np.zeros_like(ankle_y)], axis=1)[land]
+            self.ref[land] = (self._upright_on(q) @ self.s.T)[land]
+            qd[land] = self._impact(q, qd)[land]
+        return qd
+
+    def _upright_on(self, q):
+        """Double-support posture on the current pins with the pelvis level and the trunk
+        upright (Newton iterations on the right-leg angle from the current one)."""
+        target = q.copy()
+        target[:, 1], target[:, 2] = np.pi / 2, 0.0
+        for _ in range(15):
+            resid = self._closure(target)
+            eps = target.copy()
+            eps[:, 0] += 1e-6
+            target[:, 0] -= resid / ((self._closure(eps) - resid) / 1e-6)
+        return target
+
+    def _closure(self, q):
+        """Distance error between the left hip and the pinned ankle for a straight left leg;
+        sets the left-leg angle toward the pin as a side effect."""
+        hip_y, hip_z = point(self.amp0[:, :3], q[:, :3])
+        dy, dz = self.pin[:, 0] - hip_y, self.pin[:, 1] - hip_z
+        arm = self.amp0[:, 3]
+        q[:, 3] = np.angle(np.exp(1j * (np.arctan2(dy, dz) - np.angle(arm))))
+        return np.hypot(dy, dz) - np.abs(arm)
+
+    def _impact(self, q, qd):
+        """Velocities after a plastic impact of the left foot (constraint velocity removed)."""
+        jac, _ = point_jacobian(self.amp, q, qd)
+        minv_jt = np.linalg.solve(self.chain.mass_matrix(q), np.transpose(jac, (0, 2, 1)))
+        lam = np.linalg.solve(jac @ minv_jt, np.einsum("bij,bj->bi", jac, qd)[..., None])
+        return qd - (minv_jt @ lam)[..., 0]
+
+
+def simulate_frontal(chain: Chain, ankle_amp: np.ndarray, q0: np.ndarray, acc: np.ndarray,
+                     noise: np.ndarray, g: dict, dt: float, decim: int, start: int) -> Run:
+    """Frontal four-link model with lift-off, counterbalance, stepping and landing.
+
+    ``acc`` (B, n_steps) is the platform acceleration along y, ``noise`` (B, n_steps, 5) joint
+    disturbance torques, ``g`` the gains (see ``FrontalSim``). Returns states, the left-ankle
+    point (B, n_out, 2) relative to the right ankle, the modes and the events.
+    """
+    sim = FrontalSim(chain, ankle_amp, q0, g, dt)
+    n_steps, b = acc.shape[1], q0.shape[0]
+    hist = np.zeros((n_steps + 1, b, 8))
+    modes = np.zeros((n_steps + 1, b), int)
+    lam_hist = np.zeros((n_steps + 1, b, 2))
+    ankle_hist = np.zeros((n_steps + 1, b, 2))
+    q, qd = q0.copy(), np.zeros_like(q0)
+    for k in range(n_steps):
+        hist[k], modes[k], lam_hist[k] = np.concatenate([q, qd], 1), sim.mode, sim.lam
+        ankle_hist[k] = np.stack(point(sim.amp, q), axis=1)
+        xd = _delayed(hist, k, g["delay"])
+        sim.shorten(k)
+        gen = sim.torques(q, qd, xd, noise[:, k]) @ sim.s
+        q, qd, lam = rk4_step(sim.deriv(gen, acc[:, k]), q, qd, dt)
+        sim.lam = lam
+        qd = sim.events_after(k, q, qd, xd)
+    hist[n_steps], modes[n_steps], lam_hist[n_steps] = np.concatenate([q, qd], 1), sim.mode, sim.lam
+    ankle_hist[n_steps] = np.stack(point(sim.amp, q), axis=1)
+    out = np.transpose(hist[start::decim], (1, 0, 2))
+    ankle = np.transpose(ankle_hist[start::decim], (1, 0, 2))
+    events = {k: np.where(v >= 0, (v - start) // decim + 1, -1) for k, v in sim.events.items()}
+    extra = {"mode": modes[start::decim].T, "ankle": ankle, "lam": np.transpose(
+        lam_hist[start::decim], (1, 0, 2)), "events": events, "target": sim.target,
+             "xcom_min": sim.xcom_min + 0.5 * g["foot_width"]}
+    return Run(out[..., :4], out[..., 4:], extra)

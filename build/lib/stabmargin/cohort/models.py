@@ -1,0 +1,125 @@
+"""Planar multi-body models of a participant, built from the 13-segment skeleton.
+
+Mass, CoM and inertia of each rigid group come from the skeleton's neutral landmarks with the
+segment model's mass and CoM fractions (``config/segment_models/winter_variants.yaml``), so the
+dynamics and the ground-truth CoM share one mass distribution.
+
+* sagittal: ankle/hip double pendulum, q = (θ_leg, θ_HAT), absolute angles from vertical,
+  forward positive; base = the bimalleolar axis on the platform.
+* frontal: right leg, pelvis (right→left hip line), trunk (head, trunk, arms; lumbar joint at
+  the pelvis centre), left leg, q = (φ1, φ2, φ3, φ4), leftward positive; base = right ankle. In
+  double support the left ankle is a holonomic constraint; in single support it is free.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.kinematics.com import segment_coms
+from .body import GYRATION, Body
+from .chain import Chain
+from .skeleton import compose, neutral_pose
+
+LEGS = ["thigh_left", "thigh_right", "shank_foot_left", "shank_foot_right"]
+TRUNK = ["head", "trunk_1", "trunk_2_3", "trunk_4", "upper_arm_left", "upper_arm_right",
+         "forearm_hand_left", "forearm_hand_right"]
+#: Joints of the frontal model as (parent coordinate or None for ground, child coordinate).
+FRONTAL_JOINTS = {"r_ankle": (None, 0), "r_hip": (0, 1), "lumbar": (1, 2), "l_hip": (1, 3),
+                  "l_ankle": (None, 3)}
+SAGITTAL_JOINTS = {"ankle": (None, 0), "hip": (0, 1)}
+
+
+def selection_matrix(joints: dict, n: int) -> np.ndarray:
+    """S (n_joints, n): relative joint angle = S q; generalised joint forces = Sᵀ τ."""
+    s = np.zeros((len(joints), n))
+    for row, (parent, child) in enumerate(joints.values()):
+        s[row, child] = 1.0
+        if parent is not None:
+            s[row, parent] = -1.0
+    return s
+
+
+@dataclass
+class Group:
+    """Mass (kg), CoM (3,) in the neutral pose (m) and the segment list of a rigid group."""
+
+    mass_kg: float
+    com_m: np.ndarray
+    parts: list[tuple[float, np.ndarray, float]]   # (mass, com, own inertia) per segment
+
+    def inertia(self, axes: tuple[int, int]) -> float:
+        """Planar moment of inertia (kg m²) about the group CoM in the plane of ``axes``."""
+        return sum(m * np.sum((c[list(axes)] - self.com_m[list(axes)]) ** 2) + i
+                   for m, c, i in self.parts)
+
+
+def neutral_groups(body: Body, model: SegmentModel) -> tuple[dict, dict[str, Group]]:
+    """Neutral landmarks and the mass groups of the planar models."""
+    lms, _ = compose(body, neutral_pose(body), np.zeros((1, 2)))
+    coms = segment_coms(model, lambda name: lms[name])
+    fractions = model.mass_fractions(model.reference)
+
+    def group(names):
+        parts = []
+        for nm in names:
+            seg = model.segments[nm]
+            seg_len = np.linalg.norm(lms[seg.distal][0] - lms[seg.proximal][0])
+            m = fractions[nm] * body.mass_kg
+            parts.append((m, coms[nm][0], m * (GYRATION[nm] * seg_len) ** 2))
+        mass = sum(p[0] for p in parts)
+        return Group(mass, sum(p[0] * p[1] for p in parts) / mass, parts)
+
+    groups = {"legs": group(LEGS), "hat": group([s for s in fractions if s not in LEGS]),
+              "leg_r": group(["thigh_right", "shank_foot_right"]),
+              "leg_l": group(["thigh_left", "shank_foot_left"]),
+              "pelvis": group(["pelvis"]), "trunk": group(TRUNK)}
+    return {k: v[0] for k, v in lms.items()}, groups
+
+
+def _amp(vec: np.ndarray, plane: int, angle0: float) -> complex:
+    """Complex amplitude of a neutral offset (3,) in the plane with horizontal axis ``plane``."""
+    return complex(vec[2], vec[plane]) * np.exp(-1j * angle0)
+
+
+def sagittal_chain(bodies: list[Body], model: SegmentModel) -> Chain:
+    """Batched ankle/hip double pendulum of the given bodies."""
+    mass, inertia, amp = [], [], []
+    for body in bodies:
+        lms, g = neutral_groups(body, model)
+        ankle = 0.5 * (lms["ankle_left"] + lms["ankle_right"])
+        leg, hat = g["legs"].com_m - ankle, g["hat"].com_m - lms["hip_mid"]
+        mass.append([g["legs"].mass_kg, g["hat"].mass_kg])
+        inertia.append([g["legs"].inertia((0, 2)), g["hat"].inertia((0, 2))])
+        amp.append([[_amp(leg, 0, 0.0), 0.0], [body.leg_length_m, _amp(hat, 0, 0.0)]])
+    return Chain(np.array(mass), np.array(inertia), np.array(amp, complex), np.eye(2))
+
+
+def frontal_rest_angles(body: Body) -> np.ndarray:
+    """Neutral double-support angles (φ1, φ2, φ3, φ4) of the frontal model (rad)."""
+    phi1 = np.arcsin((body.stance_width_m - body.hip_width_m) / (2 * body.leg_length_m))
+    return np.array([phi1, np.pi / 2, 0.0, -phi1])
+
+
+def frontal_chain(bodies: list[Body], model: SegmentModel) -> tuple[Chain, np.ndarray]:
+    """Batched four-link frontal model and the left-ankle constraint amplitudes (B, 4)."""
+    mass, inertia, amp, ankle_amp = [], [], [], []
+    for body in bodies:
+        lms, g = neutral_groups(body, model)
+        q0 = frontal_rest_angles(body)
+        hr, hl, lum = lms["hip_right"], lms["hip_left"], lms["pelvis_centre"]
+        leg_len, width = body.leg_length_m, body.hip_width_m
+        rows = [
+            [_amp(g["leg_r"].com_m - lms["ankle_right"], 1, q0[0]), 0, 0, 0],
+            [leg_len, _amp(g["pelvis"].com_m - hr, 1, q0[1]), 0, 0],
+            [leg_len, _amp(lum - hr, 1, q0[1]), _amp(g["trunk"].com_m - lum, 1, q0[2]), 0],
+            [leg_len, width, 0, _amp(g["leg_l"].com_m - hl, 1, q0[3])],
+        ]
+        names = ["leg_r", "pelvis", "trunk", "leg_l"]
+        mass.append([g[k].mass_kg for k in names])
+        inertia.append([g[k].inertia((1, 2)) for k in names])
+        amp.append(rows)
+        ankle_amp.append([leg_len, width, 0, _amp(lms["ankle_left"] - hl, 1, q0[3])])
+    return (Chain(np.array(mass), np.array(inertia), np.array(amp, complex), np.eye(4)),
+            np.array(ankle_amp, complex))

@@ -1,0 +1,130 @@
+"""Batched simulation of a set of trials: inputs (platform acceleration, disturbance torques,
+gains) from the design, both planar models, and per-trial outputs at the frame rate."""
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal
+
+from stabmargin.kinematics.segments import SegmentModel
+from .chain import GRAVITY_MPS2, Chain
+from .control import feedforward, ss_equilibrium
+from .design import Trial
+from .dynamics import simulate_frontal, simulate_sagittal
+from .models import (FRONTAL_JOINTS, frontal_chain, frontal_rest_angles, sagittal_chain,
+                     selection_matrix)
+from .waveforms import platform_motion
+
+
+def _take(chain: Chain, idx: np.ndarray) -> Chain:
+    return Chain(chain.mass_kg[idx], chain.inertia_kgm2[idx], chain.amp[idx], chain.rot)
+
+
+def _ou_torques(rng: np.random.Generator, n: int, sd: np.ndarray, tau_s: float, dt: float):
+    """Ornstein–Uhlenbeck torques (n, len(sd)), stationary from the first sample."""
+    a = np.exp(-dt / tau_s)
+    drive = rng.standard_normal((n, len(sd))) * sd * np.sqrt(1 - a * a)
+    zi = rng.standard_normal((1, len(sd))) * sd * a
+    return signal.lfilter([1.0], [1.0, -a], drive, axis=0, zi=zi)[0]
+
+
+def _inputs(trials: list[Trial], n_steps: int, burn: int, cfg: dict):
+    """Platform accelerations (B, n_steps, 2) averaged over each step, and the time grid."""
+    dt = cfg["sim_dt_s"]
+    t = (np.arange(n_steps + 1) - burn) * dt
+    acc = np.zeros((len(trials), n_steps, 2))
+    for i, tr in enumerate(trials):
+        vel = platform_motion(tr.wave, tr.direction or None, t)["vel"]
+        acc[i] = np.diff(vel, axis=0) / dt
+    return acc
+
+
+def _sagittal_gains(ch: Chain, trials, delay, cfg):
+    c = cfg["controller"]["sagittal"]
+    mass = ch.mass_kg.sum(-1)
+    mgh = mass * GRAVITY_MPS2 * ch.com(np.zeros((len(trials), 2)))[1]
+    mgd = ch.mass_kg[:, 1] * GRAVITY_MPS2 * np.abs(ch.amp[:, 1, 1])
+    lean = np.array([tr.participant.params["lean_rad"] for tr in trials])
+    foot = np.array([tr.participant.body.length("foot_length") for tr in trials])
+    return {"q_eq": np.stack([lean, 0.6 * lean], 1),
+            "kp": np.stack([c["ankle_kp_mgh"] * mgh, c["hip_kp_mgd"] * mgd], 1),
+            "kd": np.stack([c["ankle_kd_mgh_s"] * mgh, c["hip_kd_mgd_s"] * mgd], 1),
+            "k_pas": np.stack([c["ankle_kpas_mgh"] * mgh, c["hip_kpas_mgd"] * mgd], 1),
+            "b_pas": np.tile([c["ankle_bpas_nms"], c["hip_bpas_nms"]], (len(trials), 1)),
+            "delay": delay, "cop_front": 0.70 * foot, "cop_back": 0.18 * foot}
+
+
+def _frontal_gains(ch: Chain, q0, trials, delay, cfg):
+    c = cfg["controller"]["frontal"]
+    cb, st = c["counterbalance"], c["step"]
+    b = len(trials)
+    mass = ch.mass_kg.sum(-1)
+    mgh = mass * GRAVITY_MPS2 * ch.com(q0)[1]
+    mgd = ch.mass_kg[:, 2] * GRAVITY_MPS2 * np.abs(ch.amp[:, 2, 2])
+    s4 = selection_matrix(FRONTAL_JOINTS, 4)[:4]
+    q_eq = ss_equilibrium(ch, cb["reference_posture_rad"])
+    full = lambda v: np.full(b, float(v))
+    bp = c["bpas_nms"]
+    return {
+        "kp": np.stack([c["ankle_kp_mgh"] * mgh, c["hip_kp_mgh"] * mgh, c["lumbar_kp_mgd"] * mgd,
+                        c["hip_kp_mgh"] * mgh, c["ankle_kp_mgh"] * mgh], 1),
+        "kd": np.stack([c["ankle_kd_mgh_s"] * mgh, c["hip_kd_mgh_s"] * mgh,
+                        c["lumbar_kd_mgd_s"] * mgd, c["hip_kd_mgh_s"] * mgh,
+                        c["ankle_kd_mgh_s"] * mgh], 1),
+        "k_pas": np.stack([c["ankle_kpas_mgh"] * mgh, c["hip_kpas_mgh"] * mgh,
+                           c["lumbar_kpas_mgd"] * mgd, c["hip_kpas_mgh"] * mgh,
+                           c["ankle_kpas_mgh"] * mgh], 1),
+        "b_pas": np.tile([bp["ankle"], bp["hip"], bp["lumbar"], bp["hip"], bp["ankle"]], (b, 1)),
+        "delay": delay, "x_eq": q_eq, "tau_ff": feedforward(ch, q_eq, s4),
+        "ss_k": np.tile([cb["stiffness_nm_per_rad"][k] for k in ("r_hip", "lumbar", "l_hip")], (b, 1)),
+        "ss_b": np.tile([cb["damping_nms"][k] for k in ("r_hip", "lumbar", "l_hip")], (b, 1)),
+        "ankle_k": full(cb["ankle_k_nm_per_m"]), "ankle_d": full(cb["ankle_d_nms"]),
+        "cb_trunk": full(cb["trunk_gain_rad_per_m"]), "cb_leg": full(cb["leg_gain_rad_per_m"]),
+        "hip_max": cb["hip_max_nm_per_kg"] * mass,
+        "foot_width": np.array([tr.participant.body.length("foot_width") for tr in trials]),
+        "capacity": np.array([tr.capacity_m for tr in trials]),
+        "step_margin": full(st["margin_m"]), "swing_time": full(st["swing_time_s"]),
+        "swing_lift": full(st["swing_lift_m"]), "kp_swing": full(st["kp_nm_per_rad"]),
+        "kd_swing": full(st["kd_nms"]), "baum": full(c["baumgarte_per_s"]),
+        "trunk_limit": full(cb["trunk_limit_rad"]), "leg_limit": full(cb["leg_limit_rad"]),
+        "step_min": full(st["landing_range_m"][0]), "step_max": full(st["landing_range_m"][1]),
+        "min_airborne": full(cb["min_airborne_s"])}
+
+
+def simulate(trials: list[Trial], model: SegmentModel, cfg: dict) -> list[dict]:
+    """Simulate a batch of trials; returns per trial a dict of frame-rate arrays."""
+    dt, rate = cfg["sim_dt_s"], cfg["rate_hz"]
+    decim = int(round(1.0 / (rate * dt)))
+    burn = int(round(cfg["burn_in_s"] / dt))
+    n_frames = max(tr.n_frames for tr in trials)
+    n_steps = burn + (n_frames - 1) * decim
+    people = list(dict.fromkeys(tr.participant.pid for tr in trials))
+    by_pid = {tr.participant.pid: tr.participant for tr in trials}
+    bodies = [by_pid[p].body for p in people]
+    idx = np.array([people.index(tr.participant.pid) for tr in trials])
+    sag = _take(sagittal_chain(bodies, model), idx)
+    fr_p, amp_p = frontal_chain(bodies, model)
+    fr, amp = _take(fr_p, idx), amp_p[idx]
+    q0 = np.array([frontal_rest_angles(by_pid[p].body) for p in people])[idx]
+    jitter = cfg["controller"]["delay_trial_jitter_s"]
+    delay = np.array([int(round((tr.participant.params["delay_s"]
+                                 + tr.rng.normal(0, jitter)) / dt)) for tr in trials])
+    acc = _inputs(trials, n_steps, burn, cfg)
+    cs, cf = cfg["controller"]["sagittal"], cfg["controller"]["frontal"]
+    sd_s = np.array([cs["noise_nm"]["ankle"], cs["noise_nm"]["hip"]])
+    noise_s = np.stack([_ou_torques(tr.rng, n_steps, sd_s, cs["noise_tau_s"], dt) for tr in trials])
+    nf = cf["noise_nm"]
+    sd_f = np.array([nf["ankle"], nf["hip"], nf["lumbar"], nf["hip"], nf["ankle"]])
+    noise_f = np.stack([_ou_torques(tr.rng, n_steps, sd_f, cf["noise_tau_s"], dt) for tr in trials])
+    rs = simulate_sagittal(sag, acc[..., 0], noise_s, _sagittal_gains(sag, trials, delay, cfg),
+                           dt, decim, burn)
+    rf = simulate_frontal(fr, amp, q0, acc[..., 1], noise_f, _frontal_gains(fr, q0, trials, delay, cfg),
+                          dt, decim, burn)
+    out = []
+    for i, tr in enumerate(trials):
+        n = tr.n_frames
+        out.append({"theta": rs.q[i, :n], "phi": rf.q[i, :n], "phid": rf.qd[i, :n],
+                    "mode": rf.extra["mode"][i, :n], "ankle": rf.extra["ankle"][i, :n],
+                    "events": {k: int(v[i]) for k, v in rf.extra["events"].items()},
+                    "delay_frames": int(round(delay[i] * dt * rate)),
+                    "xcom_beyond_edge_m": float(-rf.extra["xcom_min"][i])})
+    return out

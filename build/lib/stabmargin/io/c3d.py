@@ -1,0 +1,130 @@
+"""C3D input and output — the only module of the package that imports ezc3d.
+
+Marker data leave this module in SI units (metres) and in the lab convention
+(x forward, y left, z up); invalid samples (negative residual or NaN) are NaN.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from stabmargin.markers import MarkerData
+
+UNIT_TO_METRE = {"mm": 1e-3, "cm": 1e-2, "dm": 1e-1, "m": 1.0}
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+class C3DReadError(ValueError):
+    """A C3D file could not be read; the message names the file and the reason."""
+
+
+def parse_axis_map(axis_map: dict[str, str]) -> np.ndarray:
+    """Rotation matrix R (3×3) with ``lab = R @ file`` from a mapping like
+    ``{"x": "+y", "y": "-x", "z": "+z"}`` (lab axis -> signed file axis)."""
+    rot = np.zeros((3, 3))
+    for lab_axis, spec in axis_map.items():
+        spec = spec.strip()
+        sign = -1.0 if spec.startswith("-") else 1.0
+        rot[AXES[lab_axis], AXES[spec.lstrip("+-")]] = sign
+    if not np.allclose(rot @ rot.T, np.eye(3)) or np.linalg.det(rot) < 0.5:
+        raise ValueError(f"axis map {axis_map} is not a proper rotation (right-handed, one axis each)")
+    return rot
+
+
+def _unit_scale(path: Path, units: str) -> float:
+    key = units.strip().lower()
+    if key not in UNIT_TO_METRE:
+        raise C3DReadError(f"{path}: POINT:UNITS '{units}' is not a length unit this reader knows")
+    return UNIT_TO_METRE[key]
+
+
+def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
+             strip_prefix: bool = True, markers: list[str] | None = None) -> MarkerData:
+    """Read the marker trajectories of a C3D file.
+
+    Parameters
+    ----------
+    path : path of the C3D file.
+    axis_map : lab axis -> signed file axis (default identity).
+    strip_prefix : drop a ``Subject:`` prefix from labels (Vicon Nexus style).
+    markers : keep only these labels (those the file has, in this order); default all. Selecting
+        before the unit and axis conversion keeps files with many model outputs cheap.
+
+    Raises
+    ------
+    C3DReadError
+        One line naming the file and the reason, for any unreadable file.
+    """
+    import ezc3d
+
+    path = Path(path)
+    if not path.is_file():
+        raise C3DReadError(f"{path}: file not found")
+    try:
+        c3d = ezc3d.c3d(str(path))
+        point = c3d["parameters"]["POINT"]
+        labels = [str(s).strip() for s in point["LABELS"]["value"]]
+        rate_hz = float(np.asarray(point["RATE"]["value"]).ravel()[0])
+        units = str(np.asarray(point["UNITS"]["value"]).ravel()[0]) if "UNITS" in point else ""
+        raw = np.asarray(c3d["data"]["points"], dtype=float)
+        residuals = np.asarray(c3d["data"]["meta_points"]["residuals"], dtype=float)
+        first_frame = int(c3d["header"]["points"]["first_frame"]) + 1
+    except C3DReadError:
+        raise
+    except Exception as exc:  # ezc3d raises OSError/RuntimeError/IndexError with C++ messages
+        reason = str(exc).replace("\n", " ").strip() or type(exc).__name__
+        raise C3DReadError(f"{path}: unreadable C3D ({reason})") from None
+    if not units:
+        raise C3DReadError(f"{path}: POINT:UNITS is missing; refusing to guess the unit")
+    if raw.ndim != 3 or raw.shape[1] == 0 or raw.shape[2] == 0:
+        raise C3DReadError(f"{path}: no marker data (POINT:USED = 0 or no frames)")
+    if rate_hz <= 0:
+        raise C3DReadError(f"{path}: POINT:RATE {rate_hz} is not positive")
+    if strip_prefix:
+        labels = [lab.split(":")[-1] for lab in labels]
+    columns = np.arange(len(labels))
+    if markers is not None:
+        position = {lab: j for j, lab in enumerate(labels)}
+        columns = np.array([position[m] for m in markers if m in position], dtype=int)
+        labels = [labels[j] for j in columns]
+    xyz = np.transpose(raw[:3, columns], (2, 1, 0)) * _unit_scale(path, units)
+    invalid = np.transpose(residuals[0, columns] < 0, (1, 0)) | np.isnan(xyz).any(axis=2)
+    xyz[invalid] = np.nan
+    rot = parse_axis_map(axis_map or {"x": "+x", "y": "+y", "z": "+z"})
+    if not np.array_equal(rot, np.eye(3)):
+        xyz = xyz @ rot.T
+    return MarkerData(points_m=xyz, labels=labels, rate_hz=rate_hz, first_frame=first_frame,
+                      source=str(path), meta={"units_in_file": units})
+
+
+def write_c3d(path: str | Path, points_m: np.ndarray, labels: list[str], rate_hz: float,
+              units: str = "mm", first_frame: int = 1) -> None:
+    """Write marker trajectories (n_frames, n_markers, 3, metres, lab frame) to a C3D file.
+
+    NaN samples are written as invalid (residual -1). The file is written to a temporary
+    name and renamed so that an interrupted write never leaves a partial file.
+    """
+    import ezc3d
+
+    path = Path(path)
+    scale = 1.0 / UNIT_TO_METRE[units]
+    n_frames, n_markers, _ = points_m.shape
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [float(rate_hz)]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = list(labels)
+    c3d["parameters"]["POINT"]["UNITS"]["value"] = [units]
+    data = np.ones((4, n_markers, n_frames))
+    data[:3] = np.transpose(points_m, (2, 1, 0)) * scale
+    missing = np.isnan(data[:3]).any(axis=0)
+    data[:3][:, missing] = 0.0
+    residuals = np.zeros((1, n_markers, n_frames))
+    residuals[0][missing] = -1.0
+    c3d["data"]["points"] = data
+    c3d["data"]["meta_points"]["residuals"] = residuals
+    c3d["header"]["points"]["first_frame"] = first_frame - 1
+    # ezc3d appends ".c3d" to a name that does not end with it, so the temporary file must
+    # end with ".c3d" itself; the leading dot keeps it out of "*.c3d" globs.
+    tmp = path.with_name(f".{path.stem}.part.c3d")
+    c3d.write(str(tmp))
+    tmp.replace(path)

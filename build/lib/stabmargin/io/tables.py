@@ -1,0 +1,60 @@
+"""Atomic file writing: a reader (or Snakemake) never sees a half-written output, and a failure
+leaves no partial file behind."""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from contextlib import contextmanager
+from pathlib import Path
+
+import pandas as pd
+
+
+@contextmanager
+def staged(path: str | os.PathLike):
+    """Yield a temporary path beside ``path`` (same suffix); rename it onto ``path`` on success."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_text_atomic(text: str, path: str | os.PathLike) -> Path:
+    with staged(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def write_csv_atomic(df: pd.DataFrame, path: str | os.PathLike, **kwargs) -> Path:
+    return write_text_atomic(df.to_csv(index=False, **kwargs), path)
+
+
+def write_json_atomic(obj, path: str | os.PathLike) -> Path:
+    return write_text_atomic(json.dumps(obj, indent=2, default=str) + "\n", path)
+
+
+def write_all_or_nothing(writers: dict[Path, Callable[[Path], None]]) -> None:
+    """Run each ``writer(tmp_path)``; rename every file only once all of them succeeded."""
+    tmps: list[tuple[Path, Path]] = []
+    try:
+        for path, writer in writers.items():
+            path = Path(path)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+            os.close(fd)
+            tmps.append((Path(tmp), path))
+            writer(Path(tmp))
+    except BaseException:
+        for tmp, _ in tmps:
+            tmp.unlink(missing_ok=True)
+        raise
+    for tmp, path in tmps:
+        os.replace(tmp, path)

@@ -1,0 +1,175 @@
+"""Process every trial of one participant in one job, writing nothing until all succeeded."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.io.tables import write_all_or_nothing
+from stabmargin.io.c3d import C3DReadError, read_c3d
+from stabmargin.markers import MarkerData
+from stabmargin.kinematics.landmarks import MarkerSet, MarkerSetError, calibrate_clusters
+from stabmargin.pipeline.trial import (TrialSettings, kinematics, model_series,
+                                       perturbation_outcomes, timeseries_table,
+                                       trochanteric_height)
+
+
+class TrialInputError(ValueError):
+    """Problems with one participant's input files; the message lists each file."""
+
+
+@dataclass
+class Setup:
+    markerset: MarkerSet
+    model: SegmentModel
+    settings: TrialSettings
+    axis_map: dict
+
+    @classmethod
+    def from_config(cls, cfg: dict) -> "Setup":
+        return cls(MarkerSet.from_yaml(cfg["markerset"]), SegmentModel.from_yaml(cfg["segment_model"]),
+                   TrialSettings.from_config(cfg), cfg.get("axis_map", {"x": "+x", "y": "+y", "z": "+z"}))
+
+
+def read_all(trials: pd.DataFrame, axis_map: dict, markers: list[str] | None = None) -> dict[str, MarkerData]:
+    """Read every trial's C3D file (only ``markers``, if given); raise one error naming every
+    unreadable file."""
+    data, problems = {}, []
+    for row in trials.itertuples():
+        try:
+            data[row.trial] = read_c3d(row.path, axis_map, markers=markers)
+        except C3DReadError as exc:
+            problems.append(str(exc))
+    if problems:
+        raise TrialInputError("\n".join(problems))
+    return data
+
+
+def summary_rows(series: dict) -> dict[str, dict]:
+    """Whole-trial MoS summaries per model (apply to every condition, gait included)."""
+    out = {}
+    for model, s in series.items():
+        if not model.startswith("_"):
+            out[model] = {f"mos_{ax}_{stat}_m": float(fn(s[f"mos_{ax}"])) if np.isfinite(s[f"mos_{ax}"]).any()
+                          else np.nan for ax in ("ap", "ml") for stat, fn in
+                          (("min", np.nanmin), ("mean", np.nanmean))}
+    return out
+
+
+@dataclass
+class Participant:
+    """Everything the per-trial stages need for one participant, read and checked up front."""
+
+    setup: Setup
+    pid: str
+    trials: pd.DataFrame
+    kins: dict
+    troch_m: float
+    troch_source: str
+
+
+def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> Participant:
+    """Read every included trial, calibrate clusters, preprocess, and find trochanteric height.
+
+    Every input problem is raised here, before anything is written.
+    """
+    setup = Setup.from_config(cfg)
+    pid = participant["participant"]
+    trials = trials[trials["include"]]
+    data = read_all(trials, setup.axis_map, setup.markerset.referenced_markers())
+    calibration = {}
+    if setup.markerset.cluster_definitions():
+        static = trials[trials["condition"] == "static"]
+        if static.empty:
+            raise TrialInputError(f"participant {pid}: marker set '{setup.markerset.name}' has "
+                                  "cluster-defined landmarks but no static trial is listed")
+        calibration = calibrate_clusters(setup.markerset, data[static.iloc[0]["trial"]])
+    kins = {}
+    for row in trials.itertuples():
+        try:
+            kins[row.trial] = kinematics(data[row.trial], setup.markerset, setup.settings, calibration)
+        except (KeyError, MarkerSetError) as exc:
+            raise TrialInputError(str(exc).strip("'\"")) from None
+    troch = participant.get("trochanteric_height_m", np.nan)
+    troch_source = "participant sheet"
+    if not np.isfinite(troch):
+        quiet = [t for t in trials.itertuples() if t.condition in ("quiet", "static")]
+        source_trial = quiet[0].trial if quiet else trials.iloc[0]["trial"]
+        troch = trochanteric_height(kins[source_trial], setup.markerset)
+        troch_source = f"measured in trial '{source_trial}'"
+    return Participant(setup, pid, trials, kins, float(troch), troch_source)
+
+
+def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """Run the trial chain on every included trial of one participant.
+
+    Returns tidy tables: ``timeseries``, ``outcomes``, ``qc``, ``gaps``, ``quiet``.
+    """
+    part = prepare_participant(cfg, participant, trials)
+    setup, pid, trials, kins, troch, troch_source = (part.setup, part.pid, part.trials, part.kins,
+                                                     part.troch_m, part.troch_source)
+    tables = {k: [] for k in ("timeseries", "outcomes", "qc", "gaps", "quiet")}
+    for row in trials.itertuples():
+        if row.condition == "static":
+            continue
+        _one_trial(setup, kins[row.trial], row, troch, tables)
+    meta = {"participant": pid, "trochanteric_height_m": troch,
+            "trochanteric_height_source": troch_source, **setup.settings.columns(),
+            "cfg_markerset": setup.markerset.name, "cfg_segment_model": setup.model.name}
+    out = {}
+    for key, parts in tables.items():
+        df = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+        for col, value in meta.items():
+            if col not in df.columns:
+                df[col] = value
+        out[key] = df
+    return out
+
+
+def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
+    ids = {"trial": row.trial, "condition": row.condition, "direction": row.direction,
+           "magnitude": row.magnitude}
+    series = model_series(kin, setup.model, setup.settings, troch_m)
+    ts = timeseries_table(kin, series)
+    tables["timeseries"].append(ts.assign(**ids))
+    summary = summary_rows(series)
+    events = {}
+    if row.condition == "perturbation":
+        rows, events = perturbation_outcomes(kin, series, setup.settings, row.direction,
+                                             setup.model.reference)
+        outcome = pd.DataFrame([{**ids, **r, **summary[r["model"]]} for r in rows])
+    else:
+        outcome = pd.DataFrame([{**ids, "model": m, **s} for m, s in summary.items()])
+    for key in ("onset_frame", "stepped", "max_foot_displacement_m"):
+        outcome[key] = events.get(key)
+    tables["outcomes"].append(outcome)
+    gaps = kin.gaps.assign(**ids)
+    tables["gaps"].append(gaps)
+    tables["qc"].append(pd.DataFrame([{
+        **ids, "file": kin.data.source, "rate_hz": kin.data.rate_hz, "n_frames": kin.data.n_frames,
+        "units_in_file": kin.data.meta.get("units_in_file"),
+        "n_gaps": len(gaps), "n_gaps_filled": int(gaps["filled"].sum()) if len(gaps) else 0,
+        "n_gaps_left": int((~gaps["filled"]).sum()) if len(gaps) else 0,
+        "n_samples_filled": kin.n_filled, "n_samples_dropped_by_filter": kin.n_dropped_by_filter,
+        "never_seen_markers": ",".join(m for m, j in zip(kin.data.labels, range(len(kin.data.labels)))
+                                       if np.isnan(kin.data.points_m[:, j]).all()),
+        "omega0_ap_rad_s": series["_omega"]["ap"], "omega0_ml_rad_s": series["_omega"]["ml"],
+        **{k: v for k, v in events.items() if k not in ("stepped",)},
+        "stepped": events.get("stepped")}]))
+    if row.condition == "quiet" and setup.markerset.xiphoid:
+        xiph = kin.resolver(setup.markerset.xiphoid)
+        tables["quiet"].append(pd.DataFrame([{
+            **ids, "model": m, **{f"com_{a}_rel_xiphoid_m": float(np.nanmean(s["com"][:, i] - xiph[:, i]))
+                                  for i, a in enumerate("xyz")},
+            "com_ml_mean_m": float(np.nanmean(s["com"][:, 1])),
+            "com_vml_mean_m_s": float(np.nanmean(s["vel"][:, 1]))}
+            for m, s in series.items() if not m.startswith("_")]))
+
+
+def write_tables(tables: dict[str, pd.DataFrame], paths: dict[str, str | Path]) -> None:
+    """Write each table to its Parquet path, all-or-nothing."""
+    write_all_or_nothing({Path(path): (lambda tmp, df=tables[key]: df.to_parquet(tmp, index=False))
+                          for key, path in paths.items()})

@@ -1,0 +1,163 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: stabmargin workflow configuration
+description: Every key of config/config.yaml, with its meaning and default.
+type: object
+additionalProperties: false
+properties:
+  dataset:
+    description: Where the trials come from.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      simulated:
+        description: Generate the bundled simulated cohort into `root` before processing it.
+        type: boolean
+        default: true
+      root:
+        description: Folder the trial sheet's file paths are relative to.
+        type: string
+        default: data/cohort
+      participants:
+        description: Participant sheet (TSV; participant, sex, age_y, height_m, mass_kg, optional trochanteric_height_m, notes).
+        type: string
+        default: data/cohort/participants.tsv
+      trials:
+        description: Trial sheet (TSV; participant, trial, file, condition, direction, magnitude, include, reason).
+        type: string
+        default: data/cohort/trials.tsv
+      participant_ids:
+        description: Participant ids to process; empty = every participant of the sheet (for a simulated cohort, P01..Pnn from cohort.n_participants).
+        type: array
+        items: {type: string}
+        default: []
+  cohort:
+    description: The simulated cohort (used when dataset.simulated is true).
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      seed: {description: Seed of the generator; the same seed gives byte-identical files., type: integer, default: 2018}
+      n_participants: {description: Number of simulated participants., type: integer, minimum: 1, default: 10}
+      parameters: {description: Generator parameter file (YAML)., type: string, default: config/cohort.yaml}
+  markerset:
+    description: Marker set YAML mapping landmarks to the files' marker labels.
+    type: string
+    default: config/markersets/thesis.yaml
+  segment_model:
+    description: Segment model YAML (segments and model variants).
+    type: string
+    default: config/segment_models/winter_variants.yaml
+  axis_map:
+    description: Lab axis (x forward, y left, z up) -> signed axis of the files, e.g. {x "+y", y "-x", z "+z"}.
+    type: object
+    default: {x: "+x", y: "+y", z: "+z"}
+    additionalProperties: false
+    properties:
+      x: {type: string, pattern: "^[+-]?[xyz]$", default: "+x"}
+      y: {type: string, pattern: "^[+-]?[xyz]$", default: "+y"}
+      z: {type: string, pattern: "^[+-]?[xyz]$", default: "+z"}
+  preprocessing:
+    description: Gap filling and low-pass filtering of the markers.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      max_gap_s: {description: Longest gap filled by cubic spline interpolation (s); longer gaps stay missing and are reported., type: number, minimum: 0, default: 0.1}
+      cutoff_hz: {description: Cut-off of the zero-lag Butterworth low-pass (Hz)., type: number, exclusiveMinimum: 0, default: 6.0}
+      filter_order: {description: Total order of the zero-lag filter (a design of half this order run forward and backward)., type: integer, minimum: 2, multipleOf: 2, default: 4}
+      correct_double_pass: {description: Apply Winter's cut-off correction for the double pass (false = thesis/Visual3D behaviour)., type: boolean, default: false}
+  stability:
+    description: xCoM, MoS and perturbation events.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      gravity_m_s2: {description: Gravitational acceleration (m/s²)., type: number, default: 9.81}
+      leg_factor_ap: {description: "Pendulum length ℓ as a multiple of trochanteric height, anteroposterior.", type: number, default: 1.24}
+      leg_factor_ml: {description: "Pendulum length ℓ as a multiple of trochanteric height, mediolateral.", type: number, default: 1.34}
+      onset_threshold_m_s: {description: Platform speed that marks a perturbation (m/s)., type: number, exclusiveMinimum: 0, default: 0.02}
+      onset_fit_fractions:
+        description: "The onset is the zero crossing of a line fitted to the platform speed between these fractions of its first peak (the constant-acceleration rise)."
+        type: array
+        items: {type: number, minimum: 0, maximum: 1}
+        minItems: 2
+        maxItems: 2
+        default: [0.25, 0.7]
+      window_s: {description: Analysis window from onset (s)., type: number, exclusiveMinimum: 0, default: 2.0}
+      mos_peak_definitions:
+        description: "MoS_peak definitions to report: xcom_extreme (xCoM's largest displacement opposite to the platform motion; the default and first) and peak_platform_velocity (MoS at peak platform velocity)."
+        type: array
+        items: {enum: [xcom_extreme, peak_platform_velocity]}
+        minItems: 1
+        default: [xcom_extreme, peak_platform_velocity]
+      step_threshold_m: {description: A foot that ends the window this far (m) from where it started relative to the platform marks a step., type: number, default: 0.05}
+  statistics:
+    description: Study 1 statistics.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      alpha: {description: Significance level., type: number, default: 0.05}
+      sphericity_correction: {description: "Greenhouse–Geisser policy: auto (when Mauchly's p < sphericity_alpha), always, never.", enum: [auto, always, never], default: auto}
+      r_average: {description: "How the correlation r of a simplified model with the reference enters the statistics: fisher_z (per-participant means and the ANOVA on Fisher's z = artanh r, back-transformed for the tables; r is bounded and skewed near its ceiling) or raw (r averaged and tested as it is, as in the thesis).", enum: [fisher_z, raw], default: fisher_z}
+      sphericity_alpha: {description: "Level of Mauchly's test below which the auto policy applies the Greenhouse–Geisser correction (Study 1 and the lateral ANOVAs).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      mos_peak_definition: {description: MoS_peak definition the statistics use., enum: [xcom_extreme, peak_platform_velocity], default: xcom_extreme}
+      exclusions:
+        description: Manual exclusions, each {participant, trial, reason}.
+        type: array
+        default: []
+        items:
+          type: object
+          required: [participant, trial, reason]
+          properties:
+            participant: {type: string}
+            trial: {type: string}
+            reason: {type: string}
+  lateral:
+    description: Adjusted lateral MoS on the large leftward perturbations (Study 2).
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      strategy_threshold_m: {description: "A right BoS boundary that moves more than this (m, relative to the platform) within the window marks a step (ΔBoS); otherwise counterbalance (fBoS).", type: number, exclusiveMinimum: 0, default: 0.05}
+      outlier_rule:
+        description: "Outlier exclusion before the mixed ANOVAs: null (none) or {method: z, k: K} (a case with |z| > K in any cell is removed from every cell, and reported)."
+        type: [object, "null"]
+        default: null
+      strategy_baseline_s: {description: "The right BoS boundary's reference position is its mean over this long before the perturbation onset (s; the same time at any sampling rate).", type: number, exclusiveMinimum: 0, default: 0.1}
+      fsr_start_state:
+        description: "The start-state rule of the FSR that the adjusted lateral MoS, Table 6.3 and the mixed ANOVAs use (one of fsr.start_states): free (the thesis: q(t0) fixed, velocities free), lift_only (the left foot may only leave the platform upward), foot_at_rest (J q̇ = 0). The report adds Table 6.3's P2 means under every rule computed."
+        enum: [free, lift_only, foot_at_rest]
+        default: free
+  fsr:
+    description: Feasible stability regions by direct collocation.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      enabled: {description: Compute the FSR stages., type: boolean, default: true}
+      model: {description: Optimal-control model parameter file (YAML)., type: string, default: config/ocp_model.yaml}
+      start_states:
+        description: "Start-state rules under which the FSR points that start in double support (S, Pmid, Ppeak) are solved, each its own jobs: free (q(t0) = q_ref, velocities free, as the thesis states it), lift_only (the left foot may leave the platform only upward: no horizontal sole velocity, no edge moving down at t0), foot_at_rest (J q̇ = 0 at t0). S' and S'' start in single support and are solved once."
+        type: array
+        items: {enum: [free, lift_only, foot_at_rest]}
+        minItems: 1
+        uniqueItems: true
+        default: [free, lift_only, foot_at_rest]
+      overrides:
+        description: "Parameters of the model file to change for this run, by dotted path, e.g. {fsr.starts_per_point: 1, fsr.cbar_S: [0.75, 1.0], joints.hip.peak_torque_Nm_per_kg.positive: 1.8}; the run's resolved file is results/fsr/ocp_model.resolved.yaml."
+        type: object
+        default: {}
+      trial_guess:
+        description: "A counterbalance (fBoS) trial tried as the first initial guess of every FSR point, as the thesis did: {participant: P01, trial: left_large_1, duration_s: 1.0}; its frontal-plane posture from the perturbation onset over duration_s (default 1 s) is written to results/fsr/trial_guess.csv and resampled to each mesh. null: no trial (the FSR then does not depend on the data)."
+        type: [object, "null"]
+        default: null
+        required: [participant, trial]
+        additionalProperties: false
+        properties:
+          participant: {description: Participant id in the participants sheet., type: string}
+          trial: {description: Trial name in the trials sheet (a large leftward perturbation)., type: string}
+          duration_s: {description: Window length from the perturbation onset (s)., type: number, exclusiveMinimum: 0}
+  results_dir: {description: Folder of derived files (git-ignored)., type: string, default: results}
+  reports_dir: {description: Folder of the HTML reports and recordings., type: string, default: reports}

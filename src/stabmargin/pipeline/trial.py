@@ -1,0 +1,231 @@
+"""Study 1's per-trial chain: fill, filter, CoM per model, xCoM, BoS, MoS, onset, outcomes."""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import pandas as pd
+
+from stabmargin.stability import events as ev
+from stabmargin.stability import margins as st
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.kinematics.com import segment_coms, whole_body_com
+from stabmargin.markers import MarkerData
+from stabmargin.kinematics.landmarks import LandmarkResolver, MarkerSet
+from stabmargin.kinematics.filtering import central_difference, fill_gaps, gap_table, lowpass
+
+
+@dataclass(frozen=True)
+class TrialSettings:
+    """Every configuration value the trial chain uses (copied into each output row)."""
+
+    max_gap_s: float = 0.1
+    cutoff_hz: float = 6.0
+    filter_order: int = 4
+    correct_double_pass: bool = False
+    gravity_m_s2: float = 9.81
+    leg_factor_ap: float = 1.24
+    leg_factor_ml: float = 1.34
+    onset_threshold_m_s: float = 0.02
+    onset_fit_fractions: tuple[float, float] = (0.25, 0.7)
+    window_s: float = 2.0
+    mos_peak_definitions: tuple[str, ...] = ("xcom_extreme", "peak_platform_velocity")
+    step_threshold_m: float = 0.05
+
+    @classmethod
+    def from_config(cls, cfg: dict) -> "TrialSettings":
+        pre, sta = cfg.get("preprocessing", {}), cfg.get("stability", {})
+        return cls(
+            max_gap_s=pre.get("max_gap_s", cls.max_gap_s), cutoff_hz=pre.get("cutoff_hz", cls.cutoff_hz),
+            filter_order=pre.get("filter_order", cls.filter_order),
+            correct_double_pass=pre.get("correct_double_pass", cls.correct_double_pass),
+            gravity_m_s2=sta.get("gravity_m_s2", cls.gravity_m_s2),
+            leg_factor_ap=sta.get("leg_factor_ap", cls.leg_factor_ap),
+            leg_factor_ml=sta.get("leg_factor_ml", cls.leg_factor_ml),
+            onset_threshold_m_s=sta.get("onset_threshold_m_s", cls.onset_threshold_m_s),
+            onset_fit_fractions=tuple(sta.get("onset_fit_fractions", cls.onset_fit_fractions)),
+            window_s=sta.get("window_s", cls.window_s),
+            mos_peak_definitions=tuple(sta.get("mos_peak_definitions", cls.mos_peak_definitions)),
+            step_threshold_m=sta.get("step_threshold_m", cls.step_threshold_m))
+
+    def columns(self) -> dict:
+        d = asdict(self)
+        d["mos_peak_definitions"] = ",".join(self.mos_peak_definitions)
+        d["onset_fit_fractions"] = ",".join(map(str, self.onset_fit_fractions))
+        return {f"cfg_{k}": v for k, v in d.items()}
+
+
+@dataclass
+class Kinematics:
+    """Filtered kinematics of one trial shared by every model."""
+
+    data: MarkerData
+    resolver: LandmarkResolver
+    platform_m: np.ndarray           # (n, 3) platform centroid (zeros if no platform markers)
+    platform_velocity_m_s: np.ndarray
+    feet_m: dict[str, np.ndarray]    # side -> (n, k, 3) BoS markers
+    gaps: pd.DataFrame
+    n_filled: int
+    n_dropped_by_filter: int
+    lateral_boundary: dict[str, str]  # side -> marker of the lateral BoS edge present in the file
+
+
+def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, pd.DataFrame, int, int]:
+    """Gap table, gap filling and low-pass filtering of every marker of a trial."""
+    gaps = gap_table(data.points_m, data.labels, data.first_frame)
+    max_gap = int(round(settings.max_gap_s * data.rate_hz))
+    filled, filled_mask = fill_gaps(data.points_m, max_gap)
+    gaps["filled"] = (~gaps["at_edge"]) & (gaps["n_frames"] <= max_gap)
+    smooth, dropped = lowpass(filled, settings.cutoff_hz, data.rate_hz, settings.filter_order,
+                              settings.correct_double_pass)
+    out = MarkerData(smooth, data.labels, data.rate_hz, data.first_frame, data.source, data.meta)
+    return out, gaps, int(filled_mask.sum()), int(dropped.sum())
+
+
+def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
+               calibration: dict | None = None) -> Kinematics:
+    data = data.subset(markerset.referenced_markers())
+    smooth, gaps, n_filled, n_dropped = preprocess(data, settings)
+    resolver = LandmarkResolver(markerset, smooth, calibration)
+    present = [m for m in markerset.platform if smooth.has(m)]
+    if present:
+        platform = np.mean([smooth.marker(m) for m in present], axis=0)
+        platform_v = central_difference(platform, smooth.rate_hz)
+    else:
+        platform = np.zeros((smooth.n_frames, 3))
+        platform_v = np.zeros((smooth.n_frames, 3))
+    feet = {}
+    for side, labels in markerset.bos.items():
+        seen = [m for m in labels if smooth.has(m)]
+        if not seen:
+            raise KeyError(f"{data.source}: no base-of-support marker of the {side} foot "
+                           f"({', '.join(labels)}) is in the file")
+        feet[side] = np.stack([smooth.marker(m) for m in seen], axis=1)
+    lateral = {side: m for side, m in markerset.lateral_boundary.items() if smooth.has(m)}
+    return Kinematics(smooth, resolver, platform, platform_v, feet, gaps, n_filled, n_dropped, lateral)
+
+
+def trochanteric_height(kin: Kinematics, markerset: MarkerSet) -> float:
+    """Mean height (m) of the greater trochanters above the platform (or the lab floor)."""
+    z = np.nanmean([kin.resolver(m)[:, 2] for m in markerset.trochanters])
+    floor = np.nanmean(kin.platform_m[:, 2]) if markerset.platform else 0.0
+    return float(z - floor)
+
+
+def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
+                 troch_height_m: float) -> dict[str, dict[str, np.ndarray]]:
+    """CoM, velocity relative to the platform, xCoM and MoS (AP and ML) of every variant."""
+    rate = kin.data.rate_hz
+    seg = segment_coms(model, kin.resolver)
+    feet = np.concatenate(list(kin.feet_m.values()), axis=1)
+    omega = {0: st.eigenfrequency(settings.leg_factor_ap * troch_height_m, settings.gravity_m_s2),
+             1: st.eigenfrequency(settings.leg_factor_ml * troch_height_m, settings.gravity_m_s2)}
+    bounds = {ax: st.bos_bounds(feet, ax) for ax in (0, 1)}
+    out = {}
+    for variant in model.variants:
+        com = whole_body_com(model.mass_fractions(variant), seg)
+        vel = central_difference(com, rate) - kin.platform_velocity_m_s
+        series = {"com": com, "vel": vel}
+        for ax, name in st.AXIS_NAMES.items():
+            xcom = st.extrapolated_com(com[:, ax], vel[:, ax], omega[ax])
+            series[f"xcom_{name}"] = xcom
+            series[f"mos_{name}"] = st.margin_of_stability(xcom, *bounds[ax])
+            series[f"xcom_rel_{name}"] = xcom - 0.5 * (bounds[ax][0] + bounds[ax][1])
+        out[variant] = series
+    out["_bos"] = {f"bos_{st.AXIS_NAMES[ax]}_{k}_m": b for ax in (0, 1)
+                   for k, b in zip(("min", "max"), bounds[ax])}
+    out["_omega"] = {"ap": omega[0], "ml": omega[1]}
+    return out
+
+
+def foot_displacement(kin: Kinematics, start: int, stop: int) -> dict[str, float]:
+    """Largest horizontal displacement (m) of each foot relative to the platform, from the frame
+    before ``start`` to any frame up to ``stop`` and to ``stop`` itself (where the foot landed)."""
+    out = {}
+    for side, markers in kin.feet_m.items():
+        centroid = np.nanmean(markers, axis=1)[:, :2] - kin.platform_m[:, :2]
+        ref = centroid[max(start - 1, 0)]
+        dist = np.linalg.norm(centroid[start:stop] - ref, axis=1)
+        out[f"max_{side}_foot_displacement_m"] = float(np.nanmax(dist)) if dist.size else np.nan
+        out[f"final_{side}_foot_displacement_m"] = float(dist[-1]) if dist.size else np.nan
+    return out
+
+
+def stepping(feet: dict[str, float], step_threshold_m: float, source, end_frame: int) -> dict:
+    """``stepped`` (a foot ends the window more than ``step_threshold_m`` from where it started)
+    and ``max_foot_displacement_m`` (the larger foot's, NaN-safe and independent of the order of
+    the feet) from :func:`foot_displacement`'s values. A window whose end shows neither foot
+    cannot decide stepping: an error naming the file and the frame."""
+    final = np.array([v for k, v in feet.items() if k.startswith("final_")], float)
+    largest = np.array([v for k, v in feet.items()
+                        if k.startswith("max_") and k.endswith("foot_displacement_m")], float)
+    if not np.isfinite(final).any():
+        raise ValueError(f"{source}: no foot marker seen at the end of the analysis window "
+                         f"(frame {end_frame}): stepping cannot be decided")
+    return {"stepped": bool(np.nanmax(final) > step_threshold_m),
+            "max_foot_displacement_m": float(np.nanmax(largest))
+            if np.isfinite(largest).any() else np.nan}
+
+
+def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings,
+                          direction: str, reference: str) -> tuple[list[dict], dict]:
+    """MoS_peak under each definition and the error metrics against the reference model.
+
+    Returns one row per model × definition and the trial's event record (onset, window, feet).
+    """
+    axis, sign = st.DIRECTION_AXIS[direction]
+    name = st.AXIS_NAMES[axis]
+    rate, first = kin.data.rate_hz, kin.data.first_frame
+    onset = ev.detect_onset(kin.platform_velocity_m_s[:, axis], settings.onset_threshold_m_s,
+                            settings.onset_fit_fractions)
+    if onset is None:
+        raise ValueError(f"{kin.data.source}: no perturbation onset found — the platform speed "
+                         f"never exceeds {settings.onset_threshold_m_s} m/s")
+    stop = min(onset + int(round(settings.window_s * rate)) + 1, kin.data.n_frames)
+    window = slice(onset, stop)
+    events = {"onset_frame": first + onset, "window_end_frame": first + stop - 1,
+              "window_complete": stop - onset == int(round(settings.window_s * rate)) + 1,
+              "axis": name, **foot_displacement(kin, onset, stop)}
+    peak_v = ev.peak_velocity_index(kin.platform_velocity_m_s[:, axis], window)
+    events["peak_platform_velocity_frame"] = None if peak_v is None else first + peak_v
+    events.update(stepping(events, settings.step_threshold_m, kin.data.source,
+                           first + stop - 1))
+    ref_mos = series[reference][f"mos_{name}"][window]
+    rows = []
+    for model, s in series.items():
+        if model.startswith("_"):
+            continue
+        mos = s[f"mos_{name}"]
+        err = (st.error_metrics(ref_mos, mos[window]) if model != reference
+               else {"rms_m": np.nan, "me_m": np.nan, "r": np.nan})
+        for definition in settings.mos_peak_definitions:
+            idx = (ev.mos_peak_index(s[f"xcom_rel_{name}"], sign, window)
+                   if definition == "xcom_extreme" else peak_v)
+            rows.append({"model": model, "mos_peak_definition": definition,
+                         "mos_peak_m": np.nan if idx is None else float(mos[idx]),
+                         "mos_peak_frame": None if idx is None else first + idx, **err})
+    return rows, events
+
+
+def timeseries_table(kin: Kinematics, series: dict) -> pd.DataFrame:
+    """Tidy per-frame table, one row per frame × model."""
+    n = kin.data.n_frames
+    frame = kin.data.first_frame + np.arange(n)
+    shared = {"frame": frame, "time_s": np.arange(n) / kin.data.rate_hz,
+              "platform_x_m": kin.platform_m[:, 0], "platform_y_m": kin.platform_m[:, 1],
+              "platform_vx_m_s": kin.platform_velocity_m_s[:, 0],
+              "platform_vy_m_s": kin.platform_velocity_m_s[:, 1],
+              **{k: v for k, v in series["_bos"].items()},
+              **{f"lateral_{side}_y_m": kin.data.marker(label)[:, 1]
+                 for side, label in kin.lateral_boundary.items()}}
+    parts = []
+    for model, s in series.items():
+        if model.startswith("_"):
+            continue
+        parts.append(pd.DataFrame({
+            **shared, "model": model,
+            "com_x_m": s["com"][:, 0], "com_y_m": s["com"][:, 1], "com_z_m": s["com"][:, 2],
+            "com_vx_rel_m_s": s["vel"][:, 0], "com_vy_rel_m_s": s["vel"][:, 1],
+            "xcom_ap_m": s["xcom_ap"], "xcom_ml_m": s["xcom_ml"],
+            "mos_ap_m": s["mos_ap"], "mos_ml_m": s["mos_ml"]}))
+    return pd.concat(parts, ignore_index=True)

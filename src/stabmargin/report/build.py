@@ -1,0 +1,279 @@
+"""HTML report of a run: methods from the configuration used, tables, figures, recordings, provenance.
+
+The report is a self-contained folder: ``index.html`` plus ``assets/`` (copies of every table and
+figure it shows, with their CSV/LaTeX/PDF exports) and links to the recordings beside it.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+import shutil
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+
+import jinja2
+import pandas as pd
+import yaml
+
+from stabmargin.kinematics.segments import SegmentModel
+from stabmargin.io.tables import write_text_atomic
+from stabmargin.config import config_hash
+from stabmargin.fsr.rules import omega0_per_s
+
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+PINNED = ["numpy", "scipy", "pandas", "pyarrow", "ezc3d", "casadi", "pingouin", "rerun-sdk",
+          "matplotlib", "Jinja2", "PyYAML", "jsonschema", "snakemake"]
+
+#: Artefacts the report shows when a run produced them: path below results -> (section, title, caption).
+ARTEFACTS = {
+    "study1/table_4_2.csv": ("study1", "Table 4.2 — segment proportions and quiet-stance CoM",
+                             "Mass fractions per model and quiet-stance CoM relative to the xiphoid, mean (± SEM)."),
+    "study1/table_4_3.csv": ("study1", "Table 4.3 — agreement of the simplified models with WFM",
+                             "Mean (± SE) of r, RMS and ME per simplified model and direction; F, p of the "
+                             "repeated-measures ANOVA; letters mark significantly different pairs."),
+    "study1/anova.csv": ("study1", "Repeated-measures ANOVAs", "One-way RM ANOVA per direction and outcome "
+                         "(factor: model), Mauchly's test and Greenhouse–Geisser correction."),
+    "study1/posthoc.csv": ("study1", "Post hoc comparisons", "Bonferroni-adjusted paired t-tests."),
+    "study1/figure_4_1.svg": ("study1", "Figure 4.1 — single-trial MoS and error",
+                              "MoS per model and the error against WFM; shaded: analysis window; markers: peak instants."),
+    "study1/figure_4_2.svg": ("study1", "Figure 4.2 — MoS_peak per model and direction",
+                              "Mean ± SE across participants; brackets: Bonferroni-significant pairs."),
+    "study1/mos_peak_summary.csv": ("study1", "MoS_peak per model and direction",
+                                    "Mean (SD) over trials of MoS_peak (m), each definition named."),
+    "fsr/fsr_points.csv": ("study2", "Feasible stability regions beside Hof's",
+                           "Every FSR point: boundary ċ/ω0 (m, negative = rightward) and Hof's, solver status, "
+                           "iterations, objective, constraint violation, wall time, starts; failed points are "
+                           "marked failed and left out of the continuous FSR."),
+    "fsr/fsr_start_states.csv": ("study2", "FSR boundaries under each start-state rule",
+                                 "Boundary ċ/ω0 (cm) of every point under the free, lift_only and "
+                                 "foot_at_rest rules beside Hof's, with each solve's status; S′ and "
+                                 "S″ start in single support, where no rule applies."),
+    "lateral/figure_fsr_start_states.svg": ("study2", "FSR under each start-state rule",
+                                            "Upper boundaries of S, Pmid and Ppeak under the free, "
+                                            "lift_only and foot_at_rest rules beside Hof's; × marks a "
+                                            "point that failed under that rule."),
+    "lateral/table_6_3_start_states.csv": ("study2", "Table 6.3 under each start-state rule",
+                                           "Mean ± SD of ξ (cm) per event, strategy and FSR model, one "
+                                           "column per start-state rule."),
+    "lateral/figure_fsr.svg": ("study2", "FSR boundaries", "Boundary ċ/ω0 (cm) against c̄ for every condition, "
+                               "beside Hof's; × marks a point that failed."),
+    "lateral/strategy_qc.csv": ("qc", "Strategy per large leftward trial", "fBoS (counterbalance) or ΔBoS (step) "
+                                "from the right BoS boundary's displacement, with the evidence and P1/P2 frames."),
+    "lateral/table_6_3.csv": ("study2", "Table 6.3 — adjusted lateral MoS", "Mean ± SD per condition, strategy and FSR model."),
+    "lateral/anova.csv": ("study2", "Mixed ANOVAs", "Within: FSR model; between: strategy."),
+    "lateral/figure_6_4.svg": ("study2", "Figure 6.4 — states at P1", "FSR boundaries with every trial's state at P1."),
+    "lateral/figure_6_6.svg": ("study2", "Figure 6.6 — states at P2", "FSR boundaries with every trial's state at P2."),
+    "study1/qc_summary.csv": ("qc", "Trial quality control", "Gaps filled and left, onset, stepping per trial."),
+    "study1/exclusions.csv": ("qc", "Exclusions", "Trials excluded from the statistics, each with its reason."),
+}
+EXPORT_SUFFIXES = (".csv", ".tex", ".pdf", ".svg")
+
+
+@dataclass
+class Item:
+    title: str
+    caption: str
+    kind: str                      # "table" | "figure"
+    src: str                       # path relative to the report folder
+    html: str = ""
+    exports: list[tuple[str, str]] = field(default_factory=list)
+
+
+def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> list[str]:
+    """Methods paragraphs generated from the configuration actually used."""
+    pre, sta = cfg["preprocessing"], cfg["stability"]
+    correction = ("with Winter's correction of the cut-off for the double pass"
+                  if pre["correct_double_pass"] else
+                  "without correction of the cut-off for the double pass (as in Visual3D and the thesis)")
+    variants = "; ".join(f"{name} ({len(segs)} segments)" for name, segs in model.variants.items())
+    paras = [
+        f"Marker gaps of up to {pre['max_gap_s']:g} s were filled by cubic spline interpolation; longer "
+        "gaps were left missing and reported. Trajectories were low-pass filtered with a "
+        f"{pre['filter_order']}th-order zero-lag Butterworth filter at {pre['cutoff_hz']:g} Hz "
+        f"(a Butterworth design of order {pre['filter_order'] // 2} run forward and backward), "
+        f"{correction}; series with "
+        "remaining gaps were filtered per contiguous segment.",
+        f"The whole-body centre of mass was computed under {len(model.variants)} segment models "
+        f"({variants}) of the {model.name} model, mass fractions renormalised to sum to one. "
+        "CoM velocity was taken by three-point central difference relative to the platform velocity.",
+        f"The extrapolated CoM used ω0 = √(g/ℓ), g = {sta['gravity_m_s2']:g} m/s², with "
+        f"ℓ = {sta['leg_factor_ap']:g} × trochanteric height (anteroposterior) and "
+        f"{sta['leg_factor_ml']:g} × trochanteric height (mediolateral). The base of support was bounded by "
+        "the extreme foot markers along the analysed axis; MoS = min(b_max − χ, χ − b_min).",
+        f"Perturbation onset: the platform was taken to move once its speed exceeded "
+        f"{sta['onset_threshold_m_s']:g} m/s, and the onset was the zero crossing of a line fitted to its "
+        f"speed between {sta['onset_fit_fractions'][0]:g} and {sta['onset_fit_fractions'][1]:g} of the first "
+        f"peak (constant-acceleration rise); the analysis window was "
+        f"{sta['window_s']:g} s from onset. MoS_peak definitions reported: "
+        f"{', '.join(sta['mos_peak_definitions'])}; statistics used "
+        f"{cfg['statistics']['mos_peak_definition']}.",
+        f"Statistics: per direction, one-way repeated-measures ANOVA (factor model), Mauchly's test "
+        f"(level {cfg['statistics'].get('sphericity_alpha', 0.05):g}), "
+        f"Greenhouse–Geisser correction policy '{cfg['statistics']['sphericity_correction']}', "
+        f"Holm-adjusted p across the family of all direction × outcome ANOVAs (p_holm, beside each "
+        f"test's own p), "
+        + ("r averaged over trials and participants and tested on Fisher's z scale (artanh r), "
+           "back-transformed for the tables, "
+           if cfg["statistics"].get("r_average", "fisher_z") == "fisher_z" else
+           "r averaged and tested as it is (the thesis), ") +
+        f"Bonferroni-adjusted paired t-tests, α = {cfg['statistics']['alpha']:g}.",
+    ]
+    if ocp:
+        o, f, hip = ocp["ocp"], ocp["fsr"], ocp["joints"]["hip"]["peak_torque_Nm_per_kg"]
+        paras.append(
+            f"Feasible stability regions: trapezoidal direct collocation with {o['n_nodes']} nodes and a "
+            f"free final time in [{o['tf_bounds_s'][0]:g}, {o['tf_bounds_s'][1]:g}] s, solved by IPOPT "
+            f"(tol {o['ipopt']['tol']:g}, max {o['ipopt']['max_iter']} iterations"
+            + (f", at most {o['ipopt']['max_resto_iter']} successive restoration iterations"
+               if "max_resto_iter" in o["ipopt"] else "")
+            + f") with exact derivatives (CasADi); {f['starts_per_point']} starts per point (both NLP "
+            f"structures, lift-off at t0 and a double-support phase, counted) with warm starts along "
+            f"c̄; c̄ grid "
+            f"S {f['cbar_S']}, S′/S″ {f['cbar_single']}, perturbations {f['cbar_perturbation']}; peak hip "
+            f"torque {hip['positive']:g} (abduction) / {hip['negative']:g} (adduction) N·m/kg. A point "
+            "that failed is reported as failed and left out of the continuous FSR.")
+        guess = cfg.get("fsr", {}).get("trial_guess")
+        if guess:
+            paras[-1] += (f" As in the thesis, the first start of every point was a counterbalance "
+                          f"trial ({guess['participant']}, {guess['trial']}: frontal-plane posture "
+                          f"over {guess.get('duration_s', 1.0):g} s from the perturbation onset) "
+                          "resampled to the mesh.")
+        lat = cfg.get("lateral", {})
+        paras.append(
+            "Adjusted lateral MoS: large leftward perturbations were classified as ΔBoS when the "
+            f"right BoS boundary moved more than {lat.get('strategy_threshold_m', 0.05):g} m "
+            "(relative to the platform) from its mean over the "
+            f"{lat.get('strategy_baseline_s', 0.1):g} s before onset within the analysis window, "
+            "else fBoS; P1 (platform speed first at half its peak) and P2 (peak speed) were taken "
+            "inside the analysis window.")
+        rules = cfg.get("fsr", {}).get("start_states", [f.get("start_state", "free")])
+        used = cfg.get("lateral", {}).get("fsr_start_state", f.get("start_state", "free"))
+        paras.append(
+            "Start-state rule. The thesis fixes only the initial posture, q(t0) = q_ref; the initial "
+            "velocities are free. For points that start in double support (S, Pmid, Ppeak) and release "
+            "the left foot at t0, that lets the planted foot start sliding or rolling at any speed. "
+            "The rules: free (velocities free, the thesis), lift_only (the left foot may "
+            "only leave the platform upward: no horizontal sole velocity relative to the platform and "
+            "neither sole edge moving down at t0) and foot_at_rest (J(q) q̇ = 0: the foot at rest on "
+            "the platform). A double-support phase always starts with the foot at rest; S′ and S″ start "
+            f"in single support, where no rule applies. Computed: {', '.join(rules)}; the adjusted "
+            f"lateral MoS, Table 6.3 and the mixed ANOVAs use '{used}'; the sensitivity table gives "
+            "Table 6.3 under every rule computed.")
+        paras.append("Modelling and solver choices that the thesis does not state (named parameters "
+                     "of the model file, with the values of this run): " + "; ".join(
+                         f"{text} ({value})" for text, value in fsr_choices(ocp)) + ".")
+    return paras
+
+
+def fsr_choices(ocp: dict) -> list[tuple[str, str]]:
+    """(what, value) of each FSR choice beyond the thesis, from the run's model file."""
+    o, f = ocp["ocp"], ocp["fsr"]
+    vmax = o.get("joint_velocity_max_rad_s")
+    return [
+        ("relative joint angular velocity bound, against sub-mesh spinning of the 1 kg foot",
+         f"joint_velocity_max_rad_s = {vmax:g} rad/s" if vmax else "joint_velocity_max_rad_s = none"),
+        ("effort and excitation-smoothness regularisers added to the objective, which alone leaves "
+         "the motion undetermined", f"effort_weight = {o.get('effort_weight', 0):g}, "
+                                    f"smoothness_weight = {o.get('smoothness_weight', 0):g}"),
+        ("terminal condition", f"fsr.terminal = {f.get('terminal', 'thesis')}"),
+        ("start-state rule of a single solve (the workflow solves fsr.start_states)",
+         f"fsr.start_state = {f.get('start_state', 'free')}"),
+        ("double-support phase of free duration before lift-off, as a second NLP structure",
+         f"{o.get('ds_phase_starts', 1)} start(s) per point, duration "
+         f"[{o.get('ds_min_duration_s', 0.02):g}, {o.get('ds_max_duration_s', 0.3):g}] s, "
+         f"{o.get('ds_intervals', 3)} mesh intervals, at most {o.get('ds_phase_max_iter') or o['ipopt']['max_iter']} "
+         "iterations"),
+        ("Baumgarte stabilisation of the double-support constraint",
+         f"baumgarte_per_s = {o.get('baumgarte_per_s', 0):g} 1/s"),
+        ("foot clearance after lift-off ramped in", f"clearance_time_constant_s = "
+                                                     f"{o.get('clearance_time_constant_s', 0):g} s"),
+        ("left-foot CoP kept inside the foot in double support",
+         f"left_foot_cop_in_ds = {o.get('left_foot_cop_in_ds', True)}"),
+        ("initial activations", f"initial_activation = {o.get('initial_activation', 'free')}"),
+        ("continuous FSR through the converged points (the thesis: a cubic spline); never across "
+         "a failed point or beyond the converged c̄",
+         f"continuous_interpolant = {f.get('continuous_interpolant', 'pchip')}"),
+        ("trunk CoM height", f"hat_com_mode = {ocp.get('hat_com_mode', 'match_com_height')}"),
+        ("ω0 of the FSR boundaries ċ/ω0", f"body.omega0_rule = {ocp['body'].get('omega0_rule', 'stated')}, "
+                                          f"ω0 = {omega0_per_s(ocp):.3f} 1/s"),
+    ]
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def provenance(cfg: dict, input_files: list[Path]) -> dict:
+    versions = {}
+    for name in ["stabmargin", *PINNED]:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "python": platform.python_version(), "machine": f"{platform.system()} {platform.machine()}",
+            "config_hash": config_hash(cfg), "versions": versions,
+            "inputs": [{"file": str(p), "sha256": _sha256(p)} for p in input_files if p.is_file()]}
+
+
+def _collect(results: Path, out: Path) -> dict[str, list[Item]]:
+    sections: dict[str, list[Item]] = {"study1": [], "study2": [], "qc": []}
+    assets = out / "assets"
+    for rel, (section, title, caption) in ARTEFACTS.items():
+        src = results / rel
+        if not src.is_file():
+            continue
+        exports = []
+        for suffix in EXPORT_SUFFIXES:
+            sibling = src.with_suffix(suffix)
+            if sibling.is_file():
+                dest = assets / rel.replace("/", "_").rsplit(".", 1)[0]
+                dest = dest.with_suffix(suffix)
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(sibling, dest)
+                exports.append((suffix[1:].upper(), dest.relative_to(out).as_posix()))
+        main = next(e for e in exports if e[0] == src.suffix[1:].upper())
+        item = Item(title, caption, "figure" if src.suffix == ".svg" else "table", main[1], exports=exports)
+        if item.kind == "table":
+            table = pd.read_csv(src)
+            if table.empty:
+                continue
+            item.html = table.to_html(index=False, na_rep="–", classes="data",
+                                                 float_format=lambda v: f"{v:.4g}")
+        sections[section].append(item)
+    return sections
+
+
+def _recordings(reports: Path, out: Path) -> list[dict]:
+    found = []
+    for index in sorted((reports / "recordings").glob("*/index.json")):
+        for rec in json.loads(index.read_text())["recordings"]:
+            path = index.parent / rec["file"]
+            if path.is_file():
+                found.append({**rec, "href": Path(path).relative_to(out).as_posix()})
+    return found
+
+
+def build_report(cfg: dict, results_dir: str | Path, reports_dir: str | Path,
+                 input_files: list[Path] | None = None) -> Path:
+    """Write ``<reports_dir>/index.html`` and its assets; returns the index path."""
+    results, out = Path(results_dir), Path(reports_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    model = SegmentModel.from_yaml(cfg["segment_model"])
+    # the model file the run used (config/ocp_model.yaml with the run's fsr.overrides)
+    ocp_path = results / "fsr" / "ocp_model.resolved.yaml"
+    ocp = yaml.safe_load(ocp_path.read_text()) if cfg["fsr"].get("enabled") and ocp_path.is_file() else None
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=True)
+    page = env.get_template("report.html.j2").render(
+        cfg=cfg, simulated=cfg["dataset"]["simulated"], methods=methods_text(cfg, model, ocp),
+        sections=_collect(results, out), recordings=_recordings(out, out),
+        provenance=provenance(cfg, input_files or []),
+        config_yaml=yaml.safe_dump(cfg, sort_keys=False))
+    return write_text_atomic(page, out / "index.html")

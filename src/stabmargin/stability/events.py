@@ -1,0 +1,87 @@
+"""Perturbation events: platform onset, the frame of the MoS extreme, peak platform speed, the
+lateral events P1/P2 and the stepping strategy (fBoS/ΔBoS) of a trial."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def detect_onset(platform_velocity_m_s: np.ndarray, threshold_m_s: float,
+                 fit_fractions: tuple[float, float] = (0.25, 0.7),
+                 sustain_samples: int = 5) -> int | None:
+    """Index of the perturbation onset from the platform velocity along the perturbation axis.
+
+    The platform is taken to move once its speed exceeds ``threshold_m_s`` for ``sustain_samples``
+    samples in a row (a lone sample over the threshold — noise, or the filter's edge transient —
+    is not motion). Because the platform
+    accelerates at a constant rate (square-wave acceleration) and a zero-lag low-pass filter
+    leaves a linear ramp unchanged away from its corners, the onset is found by fitting a line to
+    the rising speed between ``fit_fractions`` of the first peak and extrapolating it to zero
+    speed; the filter-rounded corner near the onset (and the threshold's delay) do not bias it.
+    The onset is the sample nearest that zero crossing.
+    If the rise has too few samples for a fit, the threshold crossing is returned.
+    Returns None if the platform never moves.
+    """
+    speed = np.abs(np.nan_to_num(platform_velocity_m_s, nan=0.0))
+    over = speed > threshold_m_s
+    sustained = np.convolve(over, np.ones(sustain_samples, int), "valid") == sustain_samples
+    if not sustained.any():
+        return None
+    start = int(np.argmax(sustained))
+    falling = np.flatnonzero(np.diff(speed[start:]) < 0)
+    peak = start + (int(falling[0]) if falling.size else len(speed) - 1 - start)
+    low, high = fit_fractions[0] * speed[peak], fit_fractions[1] * speed[peak]
+    rise = np.arange(start, peak + 1)
+    rise = rise[(speed[rise] >= low) & (speed[rise] <= high)]
+    if rise.size < 3:
+        return start
+    slope, intercept = np.polyfit(rise, speed[rise], 1)
+    return int(np.clip(round(-intercept / slope), 0, start)) if slope > 0 else start
+
+
+def mos_peak_index(xcom_rel_m: np.ndarray, platform_sign: float, window: slice) -> int | None:
+    """Index at which the xCoM, relative to the BoS, reaches its largest displacement opposite to
+    the platform motion within ``window`` (definition ``xcom_extreme``)."""
+    segment = -platform_sign * xcom_rel_m[window]
+    if np.isnan(segment).all():
+        return None
+    return int(window.start + np.nanargmax(segment))
+
+
+def peak_velocity_index(platform_velocity_m_s: np.ndarray, window: slice) -> int | None:
+    """Index of the peak platform speed within ``window`` (definition ``peak_platform_velocity``)."""
+    segment = np.abs(platform_velocity_m_s[window])
+    if np.isnan(segment).all():
+        return None
+    return int(window.start + np.nanargmax(segment))
+
+
+def platform_events(platform_velocity_m_s: np.ndarray, onset: int,
+                    stop: int | None = None) -> dict[str, int]:
+    """P1: the platform speed first reaches half its peak; P2: the peak speed (sample indices),
+    both inside the analysis window [onset, stop). Missing samples (NaN) are skipped, never read
+    as zero speed; a window without any platform speed is an error."""
+    speed = np.abs(np.asarray(platform_velocity_m_s, float)[onset:stop])
+    if not np.isfinite(speed).any():
+        raise ValueError(f"no platform speed in the analysis window (samples {onset} to "
+                         f"{onset + len(speed)})")
+    p2 = int(np.nanargmax(speed))
+    p1 = int(np.flatnonzero(speed[:p2 + 1] >= 0.5 * speed[p2])[0])
+    return {"P1": onset + p1, "P2": onset + p2}
+
+
+def classify_strategy(right_edge_rel_y_m: np.ndarray, onset: int, stop: int,
+                      threshold_m: float, rate_hz: float, baseline_s: float = 0.1) -> dict:
+    """fBoS (counterbalance: the right BoS boundary stays put) or ΔBoS (a step moves it).
+
+    ``right_edge_rel_y_m`` is the right boundary relative to the platform. Evidence returned:
+    the largest displacement (m) of the boundary from its pre-onset position (mean over the
+    ``baseline_s`` before onset, whatever the rate) within [onset, stop) and when it first
+    exceeded the threshold (s after onset).
+    """
+    baseline = max(int(round(baseline_s * rate_hz)), 1)
+    ref = np.nanmean(right_edge_rel_y_m[max(onset - baseline, 0):onset + 1])
+    moved = np.abs(right_edge_rel_y_m[onset:stop] - ref)
+    over = np.flatnonzero(moved > threshold_m)
+    return {"strategy": "dBoS" if over.size else "fBoS",
+            "right_boundary_max_displacement_m": float(np.nanmax(moved)),
+            "boundary_change_time_s": float(over[0] / rate_hz) if over.size else np.nan}

@@ -1,0 +1,153 @@
+"""`lateral` subcommand: adjusted lateral MoS of the large leftward trials, mixed ANOVAs, Table 6.3,
+phase-space figures (Figures 6.4/6.6 style)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from stabmargin.study2 import analysis as lateral
+from stabmargin.study2.figures import fsr_figure, phase_figure, start_state_figure
+from stabmargin.fsr.rules import START_STATES
+
+
+def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
+                   cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """ξ rows (start-state rule × trial × event × FSR model) and the per-trial strategy QC of the
+    whole cohort, from the CoM of the segment model's reference variant (WFM: the thesis'
+    13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``."""
+    from stabmargin.kinematics.segments import SegmentModel
+
+    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
+    qc = pd.read_parquet(results / "study1" / "qc.parquet")
+    threshold = cfg["lateral"]["strategy_threshold_m"]
+    rows, decisions = [], []
+    for pid, trials in qc.groupby("participant"):
+        ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
+                                 filters=[("model", "==", reference)])
+        for t in trials.itertuples():
+            ids = {"participant": pid, "trial": t.trial}
+            ts = ts_all[ts_all["trial"] == t.trial]
+            for rule, fsr in fsr_by_rule.items():
+                ids_rule = {"start_state": rule, **ids}
+                if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
+                    r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
+                                                  float(t.cfg_window_s), threshold, ids_rule,
+                                                  cfg["lateral"]["strategy_baseline_s"])
+                    rows += r
+                    if rule == next(iter(fsr_by_rule)):  # the strategy does not depend on the FSR
+                        decisions.append({k: v for k, v in d.items() if k != "start_state"})
+                elif t.condition == "quiet":
+                    rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids_rule)
+    return pd.DataFrame(rows), pd.DataFrame(decisions)
+
+
+def complete_trials(data: pd.DataFrame) -> pd.DataFrame:
+    """Trials with a ξ for every FSR model of their event (a boundary is NaN where the FSR did
+    not converge at that trial's c̄); the others are left out of the ANOVA and counted in mos.csv."""
+    n_models = data["fsr_model"].nunique()
+    ok = data.dropna(subset=["mos_cm"]).groupby(["participant", "trial"])["fsr_model"].transform("nunique")
+    return data.loc[ok[ok == n_models].index]
+
+
+def event_anovas(mos: pd.DataFrame, cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Mixed ANOVA per perturbation event (within FSR model, between strategy); quiet: within only."""
+    from stabmargin import stats
+
+    st, lat = cfg["statistics"], cfg["lateral"]
+    anovas, posthocs, excluded = [], [], []
+    for event, data in mos.groupby("event"):
+        data = complete_trials(data)
+        if event == "quiet" and data["participant"].nunique() >= 3:
+            cell = data.groupby(["participant", "fsr_model"], as_index=False)["mos_cm"].mean()
+            res = stats.rm_anova_oneway(cell, "mos_cm", "fsr_model", "participant",
+                                        correction=st["sphericity_correction"], alpha=st["alpha"],
+                                        sphericity_alpha=st["sphericity_alpha"])
+            anovas.append(pd.DataFrame([{"event": event, "effect": "fsr_model", **res}]))
+            continue
+        if event == "quiet" or data.empty or data["strategy"].nunique() < 2:
+            anovas.append(pd.DataFrame([{"event": event, "effect": "not computed",
+                                         "note": "too few complete cases (quiet: 3 participants; "
+                                                 "perturbations: two strategies)"}]))
+            continue
+        a, p, x = stats.run_mixed_design(data, "mos_cm", "fsr_model", "strategy",
+                                         outlier_rule=lat["outlier_rule"],
+                                         correction=st["sphericity_correction"], alpha=st["alpha"],
+                                         sphericity_alpha=st["sphericity_alpha"])
+        anovas.append(a.assign(event=event))
+        posthocs.append(p.assign(event=event))
+        excluded.append(x.assign(event=event))
+    cat = lambda parts: pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()  # noqa: E731
+    return cat(anovas), cat(posthocs), cat(excluded)
+
+
+def start_state_table(mos_all: pd.DataFrame) -> pd.DataFrame:
+    """Table 6.3 (``lateral.summary_table``) under every start-state rule side by side: one row
+    per event, strategy and FSR model, one ``mos_cm_<rule>`` column per rule (Hof's does not
+    depend on the rule)."""
+    keys = ["event", "strategy", "fsr_model"]
+    t = pd.concat([lateral.summary_table(part).assign(start_state=rule)
+                   for rule, part in mos_all.groupby("start_state")], ignore_index=True)
+    wide = t.pivot_table(index=keys, columns="start_state", values="mean_sd_cm", aggfunc="first")
+    order = {r: i for i, r in enumerate(START_STATES)}
+    wide = wide[sorted(wide.columns, key=lambda c: order.get(c, len(order)))]
+    wide.columns = [f"mos_cm_{c}" for c in wide.columns]
+    return wide.join(t.groupby(keys)["n"].max()).reset_index()
+
+
+def cmd_lateral(args) -> None:
+    """Adjusted lateral MoS (Hof, S, Pmid, Ppeak) at P1, P2 and quiet stance; strategy per trial;
+    mixed ANOVAs with Greenhouse–Geisser correction and Bonferroni post hoc; Table 6.3; figures."""
+    from stabmargin.config import load_config
+    from stabmargin.io.tables import write_csv_atomic, write_json_atomic, write_text_atomic
+
+    cfg = load_config(args.config)
+    results = Path(cfg["results_dir"])
+    out = results / "lateral"
+    rule = cfg["lateral"]["fsr_start_state"]
+    in_file = lateral.start_states_in(args.fsr)
+    rules = in_file or [rule]
+    if rule not in rules:
+        raise ValueError(f"{args.fsr}: lateral.fsr_start_state {rule!r} was not computed "
+                         f"(the file has {rules})")
+    # the configured rule first: it decides the analysis; the others are its sensitivity
+    by_rule = {r: lateral.read_continuous_fsr(args.fsr, r if in_file else None)
+               for r in [rule] + [r for r in rules if r != rule]}
+    fsr = by_rule[rule]
+    mos_all, decisions = lateral_tables(results, by_rule, cfg)
+    if mos_all.empty:
+        raise ValueError("no large leftward perturbation or quiet trial to analyse")
+    mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
+    anova, posthoc, excluded = event_anovas(mos, cfg)
+    table = lateral.summary_table(mos)
+    sensitivity = start_state_table(mos_all)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, df in {"mos": mos, "strategy_qc": decisions, "anova": anova, "posthoc": posthoc,
+                     "outliers": excluded, "table_6_3": table,
+                     "table_6_3_start_states": sensitivity}.items():
+        write_csv_atomic(df, out / f"{name}.csv")
+    write_text_atomic(table.pivot_table(index=["event", "strategy"], columns="fsr_model",
+                                        values="mean_sd_cm", aggfunc="first").to_latex(),
+                      out / "table_6_3.tex")
+    for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
+        phase_figure(mos, fsr, event, out / name)
+    points = pd.read_csv(Path(args.fsr).with_name("fsr_points.csv"))
+    if "start_state" in points:
+        fsr_figure(points[points["start_state"] == rule], fsr, out / "figure_fsr")
+    else:
+        fsr_figure(points, fsr, out / "figure_fsr")
+    start_state_figure(points, out / "figure_fsr_start_states")
+    write_json_atomic({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
+                       "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr),
+                       "fsr_start_state": rule, "start_states_computed": rules},
+                      out / "lateral_meta.json")
+    print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("lateral", help="adjusted lateral MoS, strategies and mixed ANOVAs",
+                       description=cmd_lateral.__doc__)
+    p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
+    p.add_argument("--fsr", required=True, help="continuous FSR CSV of the fsr stage (results/fsr/fsr_continuous.csv)")
+    p.set_defaults(func=cmd_lateral)

@@ -1,0 +1,1 @@
+"""Rerun recordings (.rrd): trials, participants and FSR solutions. Imported by no science package."""
