@@ -7,7 +7,8 @@ import pytest
 from stabmargin.fsr import guesses as G
 from stabmargin.fsr.collocation import CollocationOCP
 from stabmargin.fsr.conditions import make_condition
-from stabmargin.fsr.model import Model, load_params
+from stabmargin.fsr.model import Model
+from stabmargin.fsr.parameters import load_params
 from stabmargin.fsr.progress import DISMISSED, ProgressRule
 
 
