@@ -26,7 +26,7 @@ system-deps:
 	  else echo "note: install Debian's chromium for the report test (sudo apt-get install chromium)"; fi; }
 
 test: $(STAMP) system-deps
-	$(BIN)/lint-imports --no-cache  # the layer rules of docs/architecture.md (pyproject.toml)
+	$(BIN)/lint-imports --no-cache --no-logo  # the layer rules of docs/architecture.md (pyproject.toml)
 	PATH=$(CURDIR)/$(BIN):$$PATH $(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadgroup --no-loadscope-reorder
 
 lint: $(STAMP)

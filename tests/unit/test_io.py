@@ -1,4 +1,8 @@
+import os
+import stat
+
 import numpy as np
+import pandas as pd
 import pytest
 
 from stabmargin.io.c3d import C3DReadError, parse_axis_map, read_c3d, write_c3d
@@ -84,3 +88,39 @@ def test_gap_filling_on_the_tennis_pair(data_dir):
     short, _ = fill_gaps(holed.points_m[:, [j]], max_gap_frames=10)
     long_gaps = [(a, b) for a, b in gaps if b - a > 10]
     assert long_gaps and all(np.isnan(short[a:b, 0]).all() for a, b in long_gaps)
+
+
+def test_a_short_c3d_write_is_an_error_and_leaves_nothing(tmp_path, monkeypatch):
+    """ezc3d does not report a full disk: a file that reads back short never replaces the
+    output (simulated by truncating what ezc3d wrote)."""
+    import ezc3d
+
+    real_write = ezc3d.c3d.write
+
+    def short_write(self, name, *args):
+        real_write(self, name, *args)
+        size = os.path.getsize(name)
+        with open(name, "r+b") as fh:
+            fh.truncate(size - 4096)
+
+    path = tmp_path / "trial.c3d"
+    path.write_bytes(b"previous")
+    monkeypatch.setattr(ezc3d.c3d, "write", short_write)
+    pts = np.zeros((400, 3, 3))
+    with pytest.raises(OSError, match="read back"):
+        write_c3d(path, pts, ["A", "B", "C"], 100.0)
+    assert path.read_bytes() == b"previous"
+    assert [p.name for p in tmp_path.iterdir()] == ["trial.c3d"]
+
+
+def test_outputs_follow_the_umask(tmp_path):
+    from stabmargin.io.tables import write_csv_atomic
+
+    old = os.umask(0o022)
+    try:
+        out = write_csv_atomic(pd.DataFrame({"a": [1]}), tmp_path / "x.csv")
+        write_c3d(tmp_path / "y.c3d", np.zeros((5, 1, 3)), ["A"], 100.0)
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o644
+    assert stat.S_IMODE((tmp_path / "y.c3d").stat().st_mode) == 0o644

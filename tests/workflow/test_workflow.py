@@ -116,6 +116,12 @@ def test_reduced_main_job_end_to_end(reduced_run):
     assert (pd.read_csv(results / "lateral/mos.csv")["start_state"] == "free").all()
     converged = points[points["status"] == "Solve_Succeeded"]
     assert (converged["max_violation"] < 1e-6).all() and (converged["defect_max"] < 1e-6).all()
+    # wall times live apart from the results (reruns give identical result tables)
+    timing = pd.read_csv(results / "fsr/fsr_timing.csv")
+    assert "wall_time_s" not in points and len(timing) == len(points)
+    assert (timing["wall_time_s"].fillna(0) >= 0).all()
+    starts = [e for log in points["start_log"].dropna() for e in log.split(";")]
+    assert starts and all(e.rsplit(":", 1)[-1] in ("ok", "failed") for e in starts)
     mos = pd.read_csv(results / "lateral/mos.csv")
     assert set(mos["event"]) == {"P1", "P2", "quiet"}
     hof = mos[mos["fsr_model"] == "Hof"]

@@ -105,6 +105,7 @@ rule fsr_combine:
         points=report(f"{RESULTS}/fsr/fsr_points.csv", caption="../report/fsr_points.rst", category="Study 2"),
         continuous=f"{RESULTS}/fsr/fsr_continuous.csv",
         start_states=report(f"{RESULTS}/fsr/fsr_start_states.csv", caption="../report/fsr_start_states.rst", category="Study 2"),
+        timing=f"{RESULTS}/fsr/fsr_timing.csv",
     conda:
         "../envs/stabmargin.yaml"
     log:
