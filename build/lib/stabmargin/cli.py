@@ -48,15 +48,10 @@ def cmd_inspect(args) -> None:
 
 def _participant(args):
     """Validated config, the participant's sheet row and its trials (every sheet row checked)."""
-    from stabmargin.io.sheets import load_sheets
+    from stabmargin.io.sheets import participant_sheets
 
     cfg = _config(args)
-    people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
-                                 cfg["dataset"]["root"])
-    row = people[people["participant"] == args.participant]
-    if row.empty:
-        raise ValueError(f"participant '{args.participant}' is not in {cfg['dataset']['participants']}")
-    return cfg, row.iloc[0], trials[trials["participant"] == args.participant]
+    return (cfg, *participant_sheets(cfg["dataset"], args.participant))
 
 
 def cmd_process(args) -> None:

@@ -41,6 +41,16 @@ def _with_defaults(validator_class):
 DefaultFillingValidator = _with_defaults(jsonschema.Draft202012Validator)
 
 
+def schema_defaults(section: str, schema_path: str | Path = SCHEMA_PATH) -> dict:
+    """The defaults of one top-level section of the schema (e.g. ``"statistics"``)."""
+    schema = yaml.safe_load(Path(schema_path).read_text())
+    out: dict = {}
+    validator = DefaultFillingValidator(schema["properties"][section])
+    for _ in range(3):  # nested objects are filled once they exist
+        list(validator.iter_errors(out))
+    return out
+
+
 def validate_config(cfg: dict, schema_path: str | Path = SCHEMA_PATH) -> dict:
     """Validate ``cfg`` against the schema, filling every default; returns a new dict.
 

@@ -212,10 +212,11 @@ def split_timing(points: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(result table, timing table): wall times differ between runs of the same code, so they
     live in ``fsr_timing.csv`` (the point's seconds and each start's) and the result keeps each
     start's name, IPOPT iterations and outcome; reruns then give identical result tables."""
-    timing = points[TIMING_KEYS + ["wall_time_s", "start_log"]].copy()
-    result = points.drop(columns="wall_time_s")
-    result["start_log"] = [";".join(e.rpartition(":")[0] for e in str(log).split(";"))
-                           if isinstance(log, str) and log else log for log in points["start_log"]]
+    timing = points.reindex(columns=TIMING_KEYS + ["wall_time_s", "start_log"])
+    result = points.drop(columns="wall_time_s", errors="ignore")
+    result["start_log"] = [";".join(e.rpartition(":")[0] for e in log.split(";"))
+                           if isinstance(log, str) and log else log
+                           for log in timing["start_log"]]
     return result, timing
 
 

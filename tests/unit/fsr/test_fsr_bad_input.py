@@ -71,7 +71,7 @@ def test_combine_refuses_a_point_twice_and_empty_batches(tmp_path):
     assert not out.exists() or not any(out.iterdir())
     cli.combine([a], out, cfg)                          # the good batch alone combines
     assert {p.name for p in out.iterdir()} == {"fsr_points.csv", "fsr_continuous.csv",
-                                                "fsr_start_states.csv"}
+                                                "fsr_start_states.csv", "fsr_timing.csv"}
 
 
 def test_bound_that_a_condition_lacks_is_an_error():

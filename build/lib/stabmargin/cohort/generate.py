@@ -10,7 +10,6 @@ file; the sheets are written last.
 """
 from __future__ import annotations
 
-import os
 import time
 from pathlib import Path
 
@@ -22,6 +21,7 @@ from stabmargin.config import CHECKOUT
 from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.kinematics.com import segment_coms, whole_body_com
 from stabmargin.io.c3d import write_c3d
+from stabmargin.io.tables import staged
 from . import artefacts
 from .arms import arm_angles
 from .design import Participant, Trial, build
@@ -164,12 +164,11 @@ def trial_truth_row(trial: Trial, sim: dict, cfg: dict) -> dict:
 
 
 def _atomic_table(df: pd.DataFrame, path: Path) -> None:
-    tmp = path.with_name(path.name + ".part")
-    if path.suffix == ".parquet":
-        df.to_parquet(tmp, index=False)
-    else:
-        df.to_csv(tmp, sep="\t", index=False)
-    os.replace(tmp, path)
+    with staged(path) as tmp:
+        if path.suffix == ".parquet":
+            df.to_parquet(tmp, index=False)
+        else:
+            df.to_csv(tmp, sep="\t", index=False)
 
 
 def write_trial(trial: Trial, sim: dict, model: SegmentModel, cfg: dict, out: Path) -> tuple[dict, list]:

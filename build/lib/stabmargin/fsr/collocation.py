@@ -21,6 +21,7 @@ import numpy as np
 
 from .conditions import Condition, Segment, build_mesh
 from .model import Model, joint_coordinates
+from .progress import DISMISSED, ProgressRule
 from .rules import START_STATES, TERMINALS
 
 NX, NU = 18, 8  # states (q, dq, a) and excitations per node
@@ -275,8 +276,13 @@ class CollocationOCP:
         if self.has_ds and cfg.get("ds_phase_max_iter"):  # see the model file
             ip["max_iter"] = min(int(cfg["ds_phase_max_iter"]), int(ip.get("max_iter", 3000)))
         self.max_iter = int(ip.get("max_iter", 3000))
-        self.solver = ca.nlpsol("fsr", "ipopt", self.nlp,
-                                {"ipopt": ip, "print_time": False, "expand": False})
+        opts = {"ipopt": ip, "print_time": False, "expand": False}
+        rule = cfg.get("ds_phase_dismissal") if self.has_ds else None
+        self.progress = ProgressRule("progress", self.nw, len(self.lbg), self.nlp["p"].numel(), self.lbg, self.ubg,
+                                     **rule) if rule else None
+        if self.progress is not None:
+            opts["iteration_callback"] = self.progress
+        self.solver = ca.nlpsol("fsr", "ipopt", self.nlp, opts)
 
     def _initial_velocity(self, X, add):
         """Initial-velocity rows of a point starting with the left foot on the platform.
@@ -348,6 +354,8 @@ class CollocationOCP:
         par = np.concatenate([q_ref, [beta]])
         w0 = np.clip(w0, self.lbw, self.ubw)
         t0 = time.perf_counter()
+        if self.progress is not None:
+            self.progress.reset()
         try:
             r = self.solver(x0=w0, p=par, lbx=self.lbw, ubx=self.ubw, lbg=self.lbg, ubg=self.ubg)
             stats = self.solver.stats()
@@ -355,6 +363,10 @@ class CollocationOCP:
             if status == "Maximum_Iterations_Exceeded" and iters < self.max_iter:
                 # IPOPT reports max_resto_iter this way: the NLP looked locally infeasible
                 status += " (restoration phase)"
+            if self.progress is not None and self.progress.dismissed:
+                status = (f"{DISMISSED} (smallest constraint violation "
+                          f"{self.progress.smallest_violation:.2g} in "
+                          f"{self.progress.after_iterations} iterations)")
             w = np.asarray(r["x"]).ravel()
         except RuntimeError as exc:  # e.g. NaN in the function evaluation
             status, iters, w = f"error: {exc}".splitlines()[0][:80], -1, w0

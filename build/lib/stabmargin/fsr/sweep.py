@@ -270,7 +270,8 @@ def fsr_chains(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, list | None]
     The upper and lower boundaries of S', S'' never share a warm start, so they are separate
     chains (bounds ``None`` = the condition's only bound, incl. S's defined lower rows). Order:
     conditions starting in double support (two NLP structures per point) first, then by number
-    of points -- longest-first keeps the workers busy until the end.
+    of points, lower boundaries before upper ones -- longest-first keeps the workers busy until
+    the end. The order changes which worker solves a chain, never a result.
     """
     chains = []
     for c in conditions:
@@ -279,7 +280,8 @@ def fsr_chains(cfg: dict, conditions=CONDITIONS) -> list[tuple[str, list | None]
         n = len(tasks) // max(len(bounds), 1)
         ds = starts_on_both_feet(c, cfg)
         for b in (bounds if len(bounds) > 1 else [None]):
-            chains.append(((ds, n), (c, None if b is None else [b])))
+            # a lower-boundary chain of S'/S'' took 1.2-1.5x its upper one (2026-12-18)
+            chains.append(((ds, n, b == "lower"), (c, None if b is None else [b])))
     return [ch for _, ch in sorted(chains, key=lambda x: x[0], reverse=True)]
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stabmargin.io.tables import staged
 from stabmargin.markers import MarkerData
 
 UNIT_TO_METRE = {"mm": 1e-3, "cm": 1e-2, "dm": 1e-1, "m": 1.0}
@@ -123,8 +124,12 @@ def write_c3d(path: str | Path, points_m: np.ndarray, labels: list[str], rate_hz
     c3d["data"]["points"] = data
     c3d["data"]["meta_points"]["residuals"] = residuals
     c3d["header"]["points"]["first_frame"] = first_frame - 1
-    # ezc3d appends ".c3d" to a name that does not end with it, so the temporary file must
-    # end with ".c3d" itself; the leading dot keeps it out of "*.c3d" globs.
-    tmp = path.with_name(f".{path.stem}.part.c3d")
-    c3d.write(str(tmp))
-    tmp.replace(path)
+    # staged: the temporary name ends with ".c3d" (ezc3d appends it otherwise) and starts with a
+    # dot (out of "*.c3d" globs). ezc3d does not report a full disk, so the file is read back
+    # before it replaces anything: a short file is an error, never an output.
+    with staged(path) as tmp:
+        c3d.write(str(tmp))
+        frames_read = ezc3d.c3d(str(tmp))["data"]["points"].shape[2]
+        if frames_read != n_frames:
+            raise OSError(f"{path}: wrote {n_frames} frames but {frames_read} read back "
+                          "(disk full?); nothing written")

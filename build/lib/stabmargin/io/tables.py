@@ -12,6 +12,19 @@ from pathlib import Path
 import pandas as pd
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _publish(tmp: str | os.PathLike, path: Path) -> None:
+    """Rename ``tmp`` onto ``path`` with the permissions a plain ``open`` would give (mkstemp
+    creates 0600 files)."""
+    os.chmod(tmp, 0o666 & ~_umask())
+    os.replace(tmp, path)
+
+
 @contextmanager
 def staged(path: str | os.PathLike):
     """Yield a temporary path beside ``path`` (same suffix); rename it onto ``path`` on success."""
@@ -21,7 +34,7 @@ def staged(path: str | os.PathLike):
     os.close(fd)
     try:
         yield Path(tmp)
-        os.replace(tmp, path)
+        _publish(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -57,4 +70,4 @@ def write_all_or_nothing(writers: dict[Path, Callable[[Path], None]]) -> None:
             tmp.unlink(missing_ok=True)
         raise
     for tmp, path in tmps:
-        os.replace(tmp, path)
+        _publish(tmp, path)

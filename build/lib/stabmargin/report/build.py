@@ -168,6 +168,13 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
     return paras
 
 
+def _dismissal(rule: dict | None) -> str:
+    if not rule:
+        return ""
+    return (f"; a start whose constraint violation has not reached {rule['violation_below']:g} "
+            f"within {rule['after_iterations']} iterations is dismissed as failed")
+
+
 def fsr_choices(ocp: dict) -> list[tuple[str, str]]:
     """(what, value) of each FSR choice beyond the thesis, from the run's model file."""
     o, f = ocp["ocp"], ocp["fsr"]
@@ -185,7 +192,7 @@ def fsr_choices(ocp: dict) -> list[tuple[str, str]]:
          f"{o.get('ds_phase_starts', 1)} start(s) per point, duration "
          f"[{o.get('ds_min_duration_s', 0.02):g}, {o.get('ds_max_duration_s', 0.3):g}] s, "
          f"{o.get('ds_intervals', 3)} mesh intervals, at most {o.get('ds_phase_max_iter') or o['ipopt']['max_iter']} "
-         "iterations"),
+         "iterations" + _dismissal(o.get("ds_phase_dismissal"))),
         ("Baumgarte stabilisation of the double-support constraint",
          f"baumgarte_per_s = {o.get('baumgarte_per_s', 0):g} 1/s"),
         ("foot clearance after lift-off ramped in", f"clearance_time_constant_s = "

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from stabmargin import stats
+from stabmargin.config import schema_defaults
 from stabmargin.io.tables import write_csv_atomic, write_text_atomic
 
 TRIAL_COLUMNS = ["participant", "trial", "condition", "direction", "magnitude", "model",
@@ -28,16 +29,19 @@ ERROR_OUTCOMES = ["r", "rms_m", "me_m"]  # compare a simplified model with the r
 DIRECTION_ORDER = ["forward", "backward", "left", "right"]
 MIN_CASES = 3  # fewer complete participants than this: the ANOVA is reported as not computed
 
+# Options of run_study1_statistics: the statistical choices default to the workflow schema's
+# ``statistics`` section (their one home); the rest are the study's design.
+_SCHEMA = schema_defaults("statistics")
 DEFAULT_CONFIG = {
     "reference_model": "WFM",
-    "gg_correction": "auto",        # 'auto' | 'always' | 'never'
-    "alpha": 0.05,
-    "sphericity_alpha": 0.05,
-    "r_average": "fisher_z",        # 'fisher_z' | 'raw' (the thesis): how r is averaged and tested
+    "gg_correction": _SCHEMA["sphericity_correction"],  # 'auto' | 'always' | 'never'
+    "alpha": _SCHEMA["alpha"],
+    "sphericity_alpha": _SCHEMA["sphericity_alpha"],
+    "r_average": _SCHEMA["r_average"],  # 'fisher_z' | 'raw' (the thesis)
     "condition": "perturbation",    # Study 1 uses the small fixed-BoS perturbations only
     "magnitude": "small",
     "max_foot_displacement_m": None,  # None: rely on the kinematic `stepped` flag only
-    "manual_exclusions": [],        # [{participant, trial, reason}, ...]
+    "manual_exclusions": _SCHEMA["exclusions"],  # [{participant, trial, reason}, ...]
     "length_unit": "cm",            # display unit of lengths in tables and figures
 }
 
@@ -253,9 +257,8 @@ def summarise_cells(cells: pd.DataFrame, outcomes: Iterable[str] = OUTCOMES) -> 
     long = cells.melt(id_vars=["participant", "direction", "model"],
                       value_vars=outcomes, var_name="outcome").dropna(subset=["value"])
     g = long.groupby(["direction", "model", "outcome"], observed=True, sort=False)["value"]
-    out = g.agg(mean="mean", sd=lambda x: x.std(ddof=1), n="count").reset_index()
-    out["se"] = out["sd"] / np.sqrt(out["n"])
-    return out.drop(columns="sd")
+    out = g.agg(mean="mean", n="count", se="sem").reset_index()
+    return out[["direction", "model", "outcome", "mean", "n", "se"]]
 
 
 def _mos_peak_definition(trials: pd.DataFrame) -> str:

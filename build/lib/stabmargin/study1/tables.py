@@ -37,10 +37,9 @@ def length_scale(unit: str) -> float:
 
 def mean_se(values: pd.Series | np.ndarray) -> tuple[float, float, int]:
     """Mean, standard error (SD with ddof=1 over √n) and n of the finite values."""
-    x = np.asarray(values, dtype=float)
+    x = pd.Series(np.asarray(values, dtype=float))
     x = x[np.isfinite(x)]
-    se = x.std(ddof=1) / np.sqrt(len(x)) if len(x) > 1 else np.nan
-    return (float(x.mean()) if len(x) else np.nan), float(se), len(x)
+    return (float(x.mean()) if len(x) else np.nan), float(x.sem()), len(x)
 
 
 def format_mean_se(mean: float, se: float, decimals: int) -> str:

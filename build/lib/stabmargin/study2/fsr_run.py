@@ -197,11 +197,26 @@ def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
     # everything computed first, then all three renamed into place together
     from stabmargin.io.tables import write_all_or_nothing
     out = Path(out_dir)
-    tables = {"fsr_points.csv": df, "fsr_continuous.csv": cdf,
-              "fsr_start_states.csv": start_state_comparison(df)}
+    points, timing = split_timing(df)
+    tables = {"fsr_points.csv": points, "fsr_continuous.csv": cdf,
+              "fsr_start_states.csv": start_state_comparison(df), "fsr_timing.csv": timing}
     write_all_or_nothing({out / name: (lambda tmp, t=t: t.to_csv(tmp, index=False))
                           for name, t in tables.items()})
     return df, cdf
+
+
+TIMING_KEYS = ["condition", "start_state", "bound", "cbar"]
+
+
+def split_timing(points: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(result table, timing table): wall times differ between runs of the same code, so they
+    live in ``fsr_timing.csv`` (the point's seconds and each start's) and the result keeps each
+    start's name, IPOPT iterations and outcome; reruns then give identical result tables."""
+    timing = points[TIMING_KEYS + ["wall_time_s", "start_log"]].copy()
+    result = points.drop(columns="wall_time_s")
+    result["start_log"] = [";".join(e.rpartition(":")[0] for e in str(log).split(";"))
+                           if isinstance(log, str) and log else log for log in points["start_log"]]
+    return result, timing
 
 
 def start_state_comparison(points: pd.DataFrame) -> pd.DataFrame:

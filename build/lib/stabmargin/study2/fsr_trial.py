@@ -24,20 +24,15 @@ def trial_coordinates(study_config: str, participant: str, trial: str,
     """
     from stabmargin.pipeline.participant import prepare_participant
     from stabmargin.config import load_config
-    from stabmargin.io.sheets import load_sheets
+    from stabmargin.io.sheets import participant_sheets
 
     cfg = load_config(study_config)
-    people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
-                                 cfg["dataset"]["root"])
-    row = people[people["participant"] == participant]
-    if row.empty:
-        raise ValueError(f"participant '{participant}' is not in {cfg['dataset']['participants']}")
-    mine = trials[trials["participant"] == participant]
+    person, mine = participant_sheets(cfg["dataset"], participant)
     if trial not in set(mine["trial"]):
         raise ValueError(f"trial '{trial}' of participant '{participant}' is not in "
                          f"{cfg['dataset']['trials']}")
     # only this trial, plus the static trial the cluster calibration needs
-    part = prepare_participant(cfg, row.iloc[0],
+    part = prepare_participant(cfg, person,
                                mine[(mine["trial"] == trial) | (mine["condition"] == "static")])
     kin = part.kins[trial]
     lm = {}
