@@ -2,6 +2,7 @@
 folder of its own (no editable link), runs its stages from another folder with the package data
 it ships (the configuration schema, the report template)."""
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -16,9 +17,14 @@ def installed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("install")
     wheel_dir, site = tmp / "wheel", tmp / "site"
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
+    # built from a copy: an in-tree build would leave build/ in the checkout
+    source = tmp / "source"
+    shutil.copytree(ROOT / "src", source / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, source / name)
     # --no-deps: the dependencies are this venv's; the test is about the package's own files
-    subprocess.run(pip + ["wheel", "--no-deps", "-w", str(wheel_dir),
-                          str(ROOT)], check=True, cwd=tmp)
+    subprocess.run(pip + ["wheel", "--no-deps", "-w", str(wheel_dir), str(source)], check=True,
+                   cwd=tmp)
     wheel = next(wheel_dir.glob("stabmargin-*.whl"))
     subprocess.run(pip + ["install", "--no-deps", "--target", str(site), str(wheel)], check=True)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}

@@ -1,1 +1,0 @@
-"""The HTML report: methods text, provenance, every table, figure and recording of a run."""

@@ -1,1 +1,0 @@
-"""Study 1 (thesis chapter 4): CoM-model error metrics, repeated-measures ANOVAs, tables, figures."""

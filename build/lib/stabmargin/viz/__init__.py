@@ -1,1 +1,0 @@
-"""Rerun recordings (.rrd): trials, participants and FSR solutions. Imported by no science package."""
