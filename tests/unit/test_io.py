@@ -124,3 +124,57 @@ def test_outputs_follow_the_umask(tmp_path):
         os.umask(old)
     assert stat.S_IMODE(out.stat().st_mode) == 0o644
     assert stat.S_IMODE((tmp_path / "y.c3d").stat().st_mode) == 0o644
+
+
+def _trial(tmp_path, n=460, labels=("A", "B", "C"), units="mm", scale=1.0, edit=None):
+    pts = np.random.default_rng(0).normal(0.0, 0.3, size=(n, len(labels), 3)) + [0.0, 0.0, 1.0]
+    if edit:
+        edit(pts)
+    path = tmp_path / "trial.c3d"
+    write_c3d(path, pts * scale, list(labels), 100.0, units=units)
+    return path
+
+
+def _truncate(path):
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    return path
+
+
+def _spike(pts):
+    pts[200, 1, 0] = 1e6  # a 10^9 mm spike
+
+
+def _inf(pts):
+    pts[100:105, 2, 1] = np.inf
+
+
+CORRUPT_C3D = {
+    "truncated data blocks": (lambda p: _truncate(_trial(p)),
+                              "the header announces 460 frames but the file holds"),
+    "a label twice": (lambda p: _trial(p, labels=("LSHO", "RSHO", "LSHO")),
+                      "'LSHO' in columns [0, 2]"),
+    "two subjects' prefixes": (lambda p: _trial(p, labels=("Subj01:LSHO", "Subj02:LSHO", "C")),
+                               "'LSHO' in columns [0, 1]"),
+    "metres declared on millimetre data": (lambda p: _trial(p, units="m", scale=1000.0),
+                                           "POINT:UNITS 'm': the unit is probably wrong"),
+    "a single huge spike": (lambda p: _trial(p, edit=_spike),
+                            "marker 'B' has 1 corrupt sample(s) (non-finite, or over 50 m from "
+                            "the origin) at frame(s) 201"),
+    "infinite coordinates": (lambda p: _trial(p, edit=_inf),
+                             "marker 'C' has 5 corrupt sample(s)"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CORRUPT_C3D))
+def test_corrupt_c3d_is_an_error_naming_file_marker_and_frames(tmp_path, case):
+    make, message = CORRUPT_C3D[case]
+    path = make(tmp_path)
+    with pytest.raises(C3DReadError) as err:
+        read_c3d(path)
+    assert str(path) in str(err.value) and message in str(err.value), str(err.value)
+
+
+def test_a_duplicate_outside_the_selected_markers_is_no_error(tmp_path):
+    path = _trial(tmp_path, labels=("LSHO", "RSHO", "LSHO"))
+    assert read_c3d(path, markers=["RSHO"]).labels == ["RSHO"]

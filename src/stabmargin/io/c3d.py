@@ -5,6 +5,7 @@ Marker data leave this module in SI units (metres) and in the lab convention
 """
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +39,28 @@ def _unit_scale(path: Path, units: str) -> float:
     if key not in UNIT_TO_METRE:
         raise C3DReadError(f"{path}: POINT:UNITS '{units}' is not a length unit this reader knows")
     return UNIT_TO_METRE[key]
+
+
+#: a coordinate beyond this distance from the lab origin (m) is not a marker on a person
+MAX_COORDINATE_M = 50.0
+
+
+def _frames_in_header(path: Path) -> int | None:
+    """Number of frames the C3D header announces (words 4-5 of the 512-byte header), or None
+    when the header cannot say (over 65535 frames, or an unreadable header). ezc3d adjusts its
+    own copy of the header to the data it could read, so a truncated file is found only here."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(512)
+            fh.seek((head[0] - 1) * 512 + 3)
+            processor = fh.read(1)[0] - 83  # 1 Intel, 2 DEC, 3 MIPS (big-endian)
+        order = ">" if processor == 3 else "<"
+        first, last = struct.unpack(order + "HH", head[6:10])
+    except (OSError, IndexError, struct.error):
+        return None
+    if last == 0xFFFF or last < first:
+        return None
+    return last - first + 1
 
 
 def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
@@ -82,8 +105,13 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
         raise C3DReadError(f"{path}: no marker data (POINT:USED = 0 or no frames)")
     if rate_hz <= 0:
         raise C3DReadError(f"{path}: POINT:RATE {rate_hz} is not positive")
+    announced = _frames_in_header(path)
+    if announced is not None and raw.shape[2] < announced:
+        raise C3DReadError(f"{path}: the header announces {announced} frames but the file holds "
+                           f"{raw.shape[2]} (truncated file?)")
     if strip_prefix:
         labels = [lab.split(":")[-1] for lab in labels]
+    _refuse_duplicates(path, labels, markers)
     columns = np.arange(len(labels))
     if markers is not None:
         position = {lab: j for j, lab in enumerate(labels)}
@@ -92,11 +120,48 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
     xyz = np.transpose(raw[:3, columns], (2, 1, 0)) * _unit_scale(path, units)
     invalid = np.transpose(residuals[0, columns] < 0, (1, 0)) | np.isnan(xyz).any(axis=2)
     xyz[invalid] = np.nan
+    _refuse_implausible(path, xyz, labels, units, first_frame)
     rot = parse_axis_map(axis_map or {"x": "+x", "y": "+y", "z": "+z"})
     if not np.array_equal(rot, np.eye(3)):
         xyz = xyz @ rot.T
     return MarkerData(points_m=xyz, labels=labels, rate_hz=rate_hz, first_frame=first_frame,
                       source=str(path), meta={"units_in_file": units})
+
+
+def _refuse_duplicates(path: Path, labels: list[str], markers: list[str] | None) -> None:
+    """Two columns with one label (a second LSHO, or Subj01:LSHO and Subj02:LSHO once the
+    prefixes are stripped) would make one of them win silently."""
+    seen: dict[str, list[int]] = {}
+    for j, lab in enumerate(labels):
+        seen.setdefault(lab, []).append(j)
+    dup = {lab: cols for lab, cols in seen.items() if len(cols) > 1
+           and (markers is None or lab in markers)}
+    if dup:
+        text = "; ".join(f"'{lab}' in columns {cols}" for lab, cols in sorted(dup.items()))
+        raise C3DReadError(f"{path}: marker label(s) used more than once: {text} (two subjects "
+                           "in one file? keep their prefixes or export one subject)")
+
+
+def _refuse_implausible(path: Path, xyz: np.ndarray, labels: list[str], units: str,
+                        first_frame: int) -> None:
+    """Non-finite coordinates and coordinates farther than MAX_COORDINATE_M from the origin are
+    corrupt samples, not missing ones: an error naming the marker and the frames."""
+    bad = ~np.isnan(xyz).any(axis=2) & ~(np.abs(np.nan_to_num(xyz, nan=0.0, posinf=np.inf,
+                                                                neginf=np.inf))
+                                           <= MAX_COORDINATE_M).all(axis=2)
+    if not bad.any():
+        return
+    share = bad.sum() / max(int((~np.isnan(xyz).any(axis=2)).sum()), 1)
+    if share > 0.5:
+        raise C3DReadError(f"{path}: most coordinates lie over {MAX_COORDINATE_M:g} m from the "
+                           f"origin with POINT:UNITS '{units}': the unit is probably wrong")
+    j = int(np.flatnonzero(bad.any(axis=0))[0])
+    frames = np.flatnonzero(bad[:, j]) + first_frame
+    more = int(bad.any(axis=0).sum()) - 1
+    raise C3DReadError(f"{path}: marker '{labels[j]}' has {len(frames)} corrupt sample(s) "
+                       f"(non-finite, or over {MAX_COORDINATE_M:g} m from the origin) at frame(s) "
+                       f"{', '.join(map(str, frames[:10]))}" + (" ..." if len(frames) > 10 else "")
+                       + (f"; {more} other marker(s) too" if more else ""))
 
 
 def write_c3d(path: str | Path, points_m: np.ndarray, labels: list[str], rate_hz: float,
