@@ -191,19 +191,27 @@ def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings
     events.update(stepping(events, settings.step_threshold_m, kin.data.source,
                            first + stop - 1))
     ref_mos = series[reference][f"mos_{name}"][window]
+    ref_gaps = int(np.isnan(ref_mos).sum())
+    none = {"rms_m": np.nan, "me_m": np.nan, "r": np.nan}
     rows = []
     for model, s in series.items():
         if model.startswith("_"):
             continue
         mos = s[f"mos_{name}"]
-        err = (st.error_metrics(ref_mos, mos[window]) if model != reference
-               else {"rms_m": np.nan, "me_m": np.nan, "r": np.nan})
+        # a landmark gap left unfilled (longer than max_gap_s) inside the window: the peak and
+        # the errors could fall in it, so this model's outcomes are NaN, the frames counted
+        gaps = int((np.isnan(mos[window]) | np.isnan(s[f"xcom_rel_{name}"][window])).sum())
+        err = (st.error_metrics(ref_mos, mos[window])
+               if model != reference and not (gaps or ref_gaps) else none)
         for definition in settings.mos_peak_definitions:
             idx = (ev.mos_peak_index(s[f"xcom_rel_{name}"], sign, window)
                    if definition == "xcom_extreme" else peak_v)
+            if gaps:
+                idx = None
             rows.append({"model": model, "mos_peak_definition": definition,
                          "mos_peak_m": np.nan if idx is None else float(mos[idx]),
-                         "mos_peak_frame": None if idx is None else first + idx, **err})
+                         "mos_peak_frame": None if idx is None else first + idx,
+                         "window_gap_frames": gaps, **err})
     return rows, events
 
 
