@@ -14,8 +14,16 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev,slurm]'
 	touch $(STAMP)
 
+SNAKEMAKE = PATH=$(CURDIR)/$(BIN):$$PATH $(BIN)/snakemake --workflow-profile workflow/profiles/default \
+	--cores $(CORES) --configfile config/config.yaml
+
+# Resumes after kill -9 or a power cut: the profile redoes incomplete jobs, and Snakemake's lock
+# left by a killed run is released first -- safe because flock (freed by the kernel whatever
+# kills its holder) proves that no other `make run` is using this folder.
 run: $(STAMP)
-	PATH=$(CURDIR)/$(BIN):$$PATH $(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml
+	mkdir -p .snakemake
+	flock -n -E 75 .snakemake/make-run.lock sh -c '$(SNAKEMAKE) --unlock > /dev/null 2>&1; $(SNAKEMAKE)' \
+	  || { s=$$?; [ $$s -ne 75 ] || echo "make run: another make run is using this folder"; exit $$s; }
 
 # The report test opens the HTML report in Debian's headless Chromium: install it when missing
 # (as root, e.g. in CI); elsewhere say how.

@@ -65,6 +65,11 @@ def validate_config(cfg: dict, schema_path: str | Path = SCHEMA_PATH) -> dict:
     if errors:
         lines = [f"  {'/'.join(map(str, e.path)) or '(top)'}: {e.message}" for e in errors]
         raise ValueError("invalid configuration:\n" + "\n".join(lines))
+    low, high = cfg.get("stability", {}).get("onset_fit_fractions", [0.0, 1.0])
+    if not low < high:
+        raise ValueError(f"invalid configuration:\n  stability/onset_fit_fractions: {[low, high]} "
+                         "must rise (the fit runs from the first fraction of the peak speed to "
+                         "the second)")
     fsr, lat = cfg.get("fsr", {}), cfg.get("lateral", {})
     if fsr.get("enabled") and lat.get("fsr_start_state") not in fsr.get("start_states", []):
         raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "

@@ -178,3 +178,16 @@ def test_corrupt_c3d_is_an_error_naming_file_marker_and_frames(tmp_path, case):
 def test_a_duplicate_outside_the_selected_markers_is_no_error(tmp_path):
     path = _trial(tmp_path, labels=("LSHO", "RSHO", "LSHO"))
     assert read_c3d(path, markers=["RSHO"]).labels == ["RSHO"]
+
+
+def test_a_killed_writers_temporary_is_swept_by_the_next_write(tmp_path):
+    """kill -9 leaves the temporary behind; the next write of that output removes it and leaves
+    other files alone."""
+    from stabmargin.io.tables import write_csv_atomic
+
+    stray = tmp_path / ".table.k1_9xq2z.csv"
+    stray.write_text("half")
+    other = tmp_path / ".table_b.k1_9xq2z.csv"  # another output's temporary
+    other.write_text("half")
+    write_csv_atomic(pd.DataFrame({"a": [1]}), tmp_path / "table.csv")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".table_b.k1_9xq2z.csv", "table.csv"]

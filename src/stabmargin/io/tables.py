@@ -2,8 +2,10 @@
 leaves no partial file behind."""
 from __future__ import annotations
 
+import glob
 import json
 import os
+import re
 import tempfile
 from collections.abc import Callable
 from contextlib import contextmanager
@@ -25,13 +27,24 @@ def _publish(tmp: str | os.PathLike, path: Path) -> None:
     os.replace(tmp, path)
 
 
+def _temporary(path: Path) -> str:
+    """A new temporary file beside ``path``; temporaries of ``path`` left by a killed writer
+    (kill -9 leaves no chance to clean up) are removed first: each output has one writer."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    for stray in path.parent.glob(f".{glob.escape(path.stem)}.*{glob.escape(path.suffix)}"):
+        if re.fullmatch(rf"\.{re.escape(path.stem)}\.[A-Za-z0-9_]{{8}}{re.escape(path.suffix)}",
+                        stray.name):
+            stray.unlink(missing_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    return tmp
+
+
 @contextmanager
 def staged(path: str | os.PathLike):
     """Yield a temporary path beside ``path`` (same suffix); rename it onto ``path`` on success."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
+    tmp = _temporary(path)
     try:
         yield Path(tmp)
         _publish(tmp, path)
@@ -60,9 +73,7 @@ def write_all_or_nothing(writers: dict[Path, Callable[[Path], None]]) -> None:
     try:
         for path, writer in writers.items():
             path = Path(path)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-            os.close(fd)
+            tmp = _temporary(path)
             tmps.append((Path(tmp), path))
             writer(Path(tmp))
     except BaseException:

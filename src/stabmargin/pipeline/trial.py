@@ -187,6 +187,11 @@ def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings
               "window_complete": stop - onset == int(round(settings.window_s * rate)) + 1,
               "axis": name, **foot_displacement(kin, onset, stop)}
     peak_v = ev.peak_velocity_index(kin.platform_velocity_m_s[:, axis], window)
+    if peak_v is not None and kin.platform_velocity_m_s[peak_v, axis] * sign < 0:
+        raise ValueError(f"{kin.data.source}: the trial sheet says '{direction}' but the platform "
+                         f"moved the other way (peak velocity "
+                         f"{kin.platform_velocity_m_s[peak_v, axis]:+.2f} m/s along {name} at "
+                         f"frame {first + peak_v})")
     events["peak_platform_velocity_frame"] = None if peak_v is None else first + peak_v
     events.update(stepping(events, settings.step_threshold_m, kin.data.source,
                            first + stop - 1))

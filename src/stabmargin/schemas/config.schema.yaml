@@ -73,12 +73,12 @@ properties:
     default: {}
     additionalProperties: false
     properties:
-      gravity_m_s2: {description: Gravitational acceleration (m/s²)., type: number, default: 9.81}
-      leg_factor_ap: {description: "Pendulum length ℓ as a multiple of trochanteric height, anteroposterior.", type: number, default: 1.24}
-      leg_factor_ml: {description: "Pendulum length ℓ as a multiple of trochanteric height, mediolateral.", type: number, default: 1.34}
+      gravity_m_s2: {description: Gravitational acceleration (m/s²)., type: number, exclusiveMinimum: 0, default: 9.81}
+      leg_factor_ap: {description: "Pendulum length ℓ as a multiple of trochanteric height, anteroposterior.", type: number, exclusiveMinimum: 0, default: 1.24}
+      leg_factor_ml: {description: "Pendulum length ℓ as a multiple of trochanteric height, mediolateral.", type: number, exclusiveMinimum: 0, default: 1.34}
       onset_threshold_m_s: {description: Platform speed that marks a perturbation (m/s)., type: number, exclusiveMinimum: 0, default: 0.02}
       onset_fit_fractions:
-        description: "The onset is the zero crossing of a line fitted to the platform speed between these fractions of its first peak (the constant-acceleration rise)."
+        description: "The onset is the zero crossing of a line fitted to the platform speed between these fractions of its first peak (the constant-acceleration rise); the first below the second."
         type: array
         items: {type: number, minimum: 0, maximum: 1}
         minItems: 2
@@ -91,7 +91,7 @@ properties:
         items: {enum: [xcom_extreme, peak_platform_velocity]}
         minItems: 1
         default: [xcom_extreme, peak_platform_velocity]
-      step_threshold_m: {description: A foot that ends the window this far (m) from where it started relative to the platform marks a step., type: number, default: 0.05}
+      step_threshold_m: {description: A foot that ends the window this far (m) from where it started relative to the platform marks a step., type: number, exclusiveMinimum: 0, default: 0.05}
   statistics:
     description: Study 1 statistics.
     type: object

@@ -1,7 +1,8 @@
-"""A landmark gap that is too long to fill, inside the analysis window, must not give a MoS_peak
+"""Trial outcomes that would be silently wrong. A landmark gap too long to fill, inside the
+analysis window, must not give a MoS_peak
 (issue 16: LASI missing for frames 105-160 of a small forward trial gave +0.063 m instead of
 -0.0014 m, unflagged): the outcomes of every model using the landmark are NaN, with the count of
-frames, and the models that do not use it keep theirs."""
+frames. A sheet direction opposite to the platform's measured motion is an error."""
 import numpy as np
 import pytest
 
@@ -42,3 +43,16 @@ def test_an_unfilled_gap_in_the_window_makes_the_outcomes_nan(trial):
         assert np.isnan(r["mos_peak_m"]) and r["mos_peak_frame"] is None, key
         assert r["window_gap_frames"] >= 56, key
         assert np.isnan(r["rms_m"]) and np.isnan(r["r"]), key
+
+
+def test_a_direction_opposite_to_the_platform_motion_is_an_error(trial):
+    """The sheet says backward, the platform moved forward: the MoS would be computed on the
+    wrong side of the BoS."""
+    data, ms, model, calibration = trial
+    settings = TrialSettings()
+    kin = kinematics(data, ms, settings, calibration)
+    series = model_series(kin, model, settings, troch_height_m=0.9)
+    with pytest.raises(ValueError, match=r"P01_fwd_small_1.c3d: the trial sheet says 'backward' "
+                                         r"but the platform moved the other way \(peak velocity "
+                                         r"\+[0-9.]+ m/s along ap"):
+        perturbation_outcomes(kin, series, settings, "backward", model.reference)
