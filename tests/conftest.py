@@ -31,7 +31,8 @@ def pytest_configure(config):
 # or within a file (module fixtures such as a generated cohort) is built once. Groups are handed
 # out in collection order; the longest ones go first so both workers finish together.
 SHARED_RUNS = ("reduced_run", "pig_run")
-LONGEST_FIRST = ("reduced_run", "tests/workflow/test_slurm.py", "pig_run")
+LONGEST_FIRST = ("reduced_run", "tests/workflow/test_rerun.py", "tests/workflow/test_slurm.py",
+                 "pig_run")
 
 
 @pytest.hookimpl(tryfirst=True)  # before xdist reads the marks

@@ -14,6 +14,13 @@ from pathlib import Path
 import pandas as pd
 
 
+def project_relative(path: str | os.PathLike) -> str:
+    """``path`` relative to the working directory (the project folder of a run) when it lies
+    inside it, else as given: tables then read the same from whatever folder the run was in."""
+    rel = os.path.relpath(Path(path).resolve(), Path.cwd().resolve())
+    return str(path) if rel.startswith("..") else rel
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

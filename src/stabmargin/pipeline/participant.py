@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 
 from stabmargin.kinematics.segments import SegmentModel
-from stabmargin.io.tables import write_all_or_nothing
+from stabmargin.io.tables import project_relative, write_all_or_nothing
 from stabmargin.io.c3d import C3DReadError, read_c3d
 from stabmargin.markers import MarkerData
 from stabmargin.kinematics.landmarks import MarkerSet, MarkerSetError, calibrate_clusters
@@ -149,7 +149,7 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
     gaps = kin.gaps.assign(**ids)
     tables["gaps"].append(gaps)
     tables["qc"].append(pd.DataFrame([{
-        **ids, "file": kin.data.source, "rate_hz": kin.data.rate_hz, "n_frames": kin.data.n_frames,
+        **ids, "file": project_relative(kin.data.source), "rate_hz": kin.data.rate_hz, "n_frames": kin.data.n_frames,
         "units_in_file": kin.data.meta.get("units_in_file"),
         "n_gaps": len(gaps), "n_gaps_filled": int(gaps["filled"].sum()) if len(gaps) else 0,
         "n_gaps_left": int((~gaps["filled"]).sum()) if len(gaps) else 0,
