@@ -133,15 +133,8 @@ def write_fsr_recording(path: str | Path, *, time_s: np.ndarray,
     recording_id : str, optional
         Rerun recording id; random if None.
 
-    Returns
-    -------
-    Path
-        The written file.
-
-    Raises
-    ------
-    ValueError
-        On a shape mismatch or a link naming an unknown point (before writing).
+    Returns the path of the written file. A shape mismatch or a link naming an unknown point
+    raises ValueError before anything is written.
     """
     time_s = checked_shape("time_s", time_s, None, ())
     n = time_s.shape[0]
