@@ -1,4 +1,5 @@
 """The Snakemake workflow: lint, dry run, a small end-to-end run, and bad input."""
+import os
 import re
 import subprocess
 import sys
@@ -141,3 +142,23 @@ def test_reduced_main_job_end_to_end(reduced_run):
     verify_rrd(*sorted((results / "reports/recordings").glob("*/*.rrd")))
     # quiet + 16 small + 4 large per participant (the static calibration trial is not recorded)
     assert len(list((results / "reports/recordings").glob("P0*/*.rrd"))) == 3 * (1 + 16 + 4)
+
+
+def test_a_changed_definition_file_reruns_the_stages_that_read_it(reduced_run):
+    """The marker set and the segment model are declared inputs: a newer marker set reruns the
+    participants (dry run: nothing is written), a newer segment model also the statistics."""
+    args = ("-n", "--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
+    assert "Nothing to be done" in snakemake(reduced_run, *args).stdout
+    for name, rules in (("config/markersets/thesis.yaml", {"process_participant"}),
+                        ("config/segment_models/winter_variants.yaml",
+                         {"process_participant", "study1_statistics", "lateral_mos"})):
+        path = reduced_run / name
+        before = path.stat()
+        os.utime(path, (before.st_atime, before.st_mtime + 3600))
+        try:
+            out = snakemake(reduced_run, *args).stdout
+        finally:
+            os.utime(path, (before.st_atime, before.st_mtime))
+        for rule in rules:
+            assert f"rule {rule}:" in out, (name, rule)
+        assert f"Updated input files: {name}" in out

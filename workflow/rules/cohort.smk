@@ -2,6 +2,8 @@
 if config["dataset"]["simulated"]:
 
     rule simulate_cohort:
+        input:
+            parameters=config["cohort"]["parameters"],
         output:
             participants=config["dataset"]["participants"],
             trials=config["dataset"]["trials"],
@@ -16,7 +18,6 @@ if config["dataset"]["simulated"]:
             out_dir=lambda wc, output: Path(output.trials).parent,
             seed=config["cohort"]["seed"],
             n=config["cohort"]["n_participants"],
-            parameters=config["cohort"]["parameters"],
         shell:
             "python -m stabmargin cohort --out {params.out_dir} --seed {params.seed} "
-            "--participants {params.n} --config {params.parameters} > {log} 2>&1"
+            "--participants {params.n} --config {input.parameters} > {log} 2>&1"

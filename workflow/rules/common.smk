@@ -33,6 +33,18 @@ def sheets():
     return [config["dataset"]["participants"], config["dataset"]["trials"]]
 
 
+def definitions():
+    """The YAML definitions the stages read besides the configuration: a change reruns them."""
+    return {"markerset": config["markerset"], "segment_model": config["segment_model"]}
+
+
+def participant_c3d(wildcards):
+    """One participant's C3D files (user data; a simulated cohort's come with its sheets)."""
+    if config["dataset"]["simulated"]:
+        return []
+    return list(_trials.loc[_trials["participant"] == wildcards.participant, "path"])
+
+
 def report_inputs():
     """Everything the report shows; the report is the last job of a run."""
     return [
@@ -48,3 +60,24 @@ def report_inputs():
 
 def final_outputs():
     return [f"{REPORTS}/index.html"]
+
+
+# The validated configuration of the run, defaults filled: every stage reads this one file.
+localrules:
+    resolved_config,
+
+
+rule resolved_config:
+    output:
+        f"{RESULTS}/config.resolved.yaml",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/resolved_config.log",
+    params:
+        cfg=config,
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/write_config.py"

@@ -4,7 +4,10 @@
 rule lateral_mos:
     input:
         cfg=rules.resolved_config.output[0],
+        segment_model=config["segment_model"],
         qc=f"{RESULTS}/study1/qc.parquet",
+        timeseries=expand(f"{RESULTS}/study1/participants/{{participant}}/timeseries.parquet",
+                          participant=PARTICIPANTS),
         fsr=f"{RESULTS}/fsr/fsr_continuous.csv",
         points=f"{RESULTS}/fsr/fsr_points.csv",
     output:

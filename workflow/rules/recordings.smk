@@ -4,6 +4,8 @@
 rule record_participant:
     input:
         sheets(),
+        participant_c3d,
+        **definitions(),
         cfg=rules.resolved_config.output[0],
     output:
         f"{REPORTS}/recordings/{{participant}}/index.json",

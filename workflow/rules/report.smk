@@ -8,6 +8,7 @@ localrules:
 rule report:
     input:
         cfg=rules.resolved_config.output[0],
+        segment_model=config["segment_model"],
         products=report_inputs(),
     output:
         f"{REPORTS}/index.html",

@@ -4,6 +4,7 @@
 rule study1_statistics:
     input:
         cfg=rules.resolved_config.output[0],
+        segment_model=config["segment_model"],
         outcomes=f"{RESULTS}/study1/trial_outcomes.parquet",
         quiet=f"{RESULTS}/study1/quiet_com.parquet",
     output:

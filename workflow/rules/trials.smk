@@ -3,29 +3,14 @@
 
 # Tiny jobs run on the submitting node: a cluster job costs more than they do.
 localrules:
-    resolved_config,
     aggregate_study1,
-
-
-rule resolved_config:
-    output:
-        f"{RESULTS}/config.resolved.yaml",
-    conda:
-        "../envs/stabmargin.yaml"
-    log:
-        f"{LOGS}/resolved_config.log",
-    params:
-        cfg=config,
-    resources:
-        mem_mb=500,
-        runtime=5,
-    script:
-        "../scripts/write_config.py"
 
 
 rule process_participant:
     input:
         sheets(),
+        participant_c3d,
+        **definitions(),
         cfg=rules.resolved_config.output[0],
     output:
         multiext(f"{RESULTS}/study1/participants/{{participant}}/", "timeseries.parquet",
