@@ -8,6 +8,7 @@ configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/config.smk"
 include: "workflow/rules/cohort.smk"
 include: "workflow/rules/trials.smk"
 include: "workflow/rules/study1.smk"

@@ -31,9 +31,11 @@ def differences(a: Path, b: Path) -> list[str]:
     for name in sorted(set(left) & set(right)):
         if left[name].read_bytes() == right[name].read_bytes():
             continue
-        if name.endswith(".rrd"):  # recording ids and timestamps differ; the content must not
-            r = subprocess.run([str(BIN / "rerun"), "rrd", "compare", str(left[name]),
-                                str(right[name])], capture_output=True, text=True)
+        if name.endswith(".rrd"):
+            # recording ids, log times and the chunking (rerun batches rows on a timer, so a
+            # loaded machine splits them differently) vary; the data must not
+            r = subprocess.run([str(BIN / "rerun"), "rrd", "compare", "--unordered",
+                                str(left[name]), str(right[name])], capture_output=True, text=True)
             if r.returncode == 0:
                 continue
         out.append(f"differs: {name}")

@@ -3,6 +3,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 
 import pandas as pd
 
@@ -154,7 +155,7 @@ def test_a_changed_definition_file_reruns_the_stages_that_read_it(reduced_run):
                          {"process_participant", "study1_statistics", "lateral_mos"})):
         path = reduced_run / name
         before = path.stat()
-        os.utime(path, (before.st_atime, before.st_mtime + 3600))
+        os.utime(path, (before.st_atime, time.time() + 3600))  # newer than every output
         try:
             out = snakemake(reduced_run, *args).stdout
         finally:
