@@ -3,7 +3,6 @@ import os
 import re
 import subprocess
 import sys
-import time
 
 import pandas as pd
 
@@ -146,19 +145,21 @@ def test_reduced_main_job_end_to_end(reduced_run):
 
 
 def test_a_changed_definition_file_reruns_the_stages_that_read_it(reduced_run):
-    """The marker set and the segment model are declared inputs: a newer marker set reruns the
-    participants (dry run: nothing is written), a newer segment model also the statistics."""
+    """The marker set and the segment model are declared inputs: an edited marker set reruns the
+    participants (dry run: nothing is written), an edited segment model also the statistics."""
     args = ("-n", "--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
     assert "Nothing to be done" in snakemake(reduced_run, *args).stdout
     for name, rules in (("config/markersets/thesis.yaml", {"process_participant"}),
                         ("config/segment_models/winter_variants.yaml",
                          {"process_participant", "study1_statistics", "lateral_mos"})):
         path = reduced_run / name
-        before = path.stat()
-        os.utime(path, (before.st_atime, time.time() + 3600))  # newer than every output
+        before, text = path.stat(), path.read_text()
+        # Snakemake reruns on a newer input only if its content changed (it compares checksums)
+        path.write_text(text + "# edited\n")
         try:
             out = snakemake(reduced_run, *args).stdout
         finally:
+            path.write_text(text)
             os.utime(path, (before.st_atime, before.st_mtime))
         for rule in rules:
             assert f"rule {rule}:" in out, (name, rule)
