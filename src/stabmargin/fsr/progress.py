@@ -37,7 +37,6 @@ class ProgressRule(ca.Callback):
     def reset(self):
         """Call before each solve: a new start's count and smallest violation."""
         self.calls, self.smallest_violation, self.dismissed = 0, np.inf, False
-        self.history: list[float] = []  # violation at each iteration (diagnostics)
 
     def get_n_in(self):
         return ca.nlpsol_n_out()
@@ -63,10 +62,9 @@ class ProgressRule(ca.Callback):
 
     def eval(self, arg):
         g = arg[ca.nlpsol_out().index("g")].full().ravel()
-        viol = max(float(np.max(np.maximum(self.lbg - g, 0) + np.maximum(g - self.ubg, 0),
-                                initial=0.0)), 0.0)
+        viol = float(np.max(np.maximum(self.lbg - g, 0) + np.maximum(g - self.ubg, 0),
+                            initial=0.0))
         self.smallest_violation = min(self.smallest_violation, viol)
-        self.history.append(viol)
         # the first call is IPOPT's iteration 0 (the initial point)
         it = self.calls
         self.calls += 1

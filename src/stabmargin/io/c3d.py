@@ -146,12 +146,11 @@ def _refuse_implausible(path: Path, xyz: np.ndarray, labels: list[str], units: s
                         first_frame: int) -> None:
     """Non-finite coordinates and coordinates farther than MAX_COORDINATE_M from the origin are
     corrupt samples, not missing ones: an error naming the marker and the frames."""
-    bad = ~np.isnan(xyz).any(axis=2) & ~(np.abs(np.nan_to_num(xyz, nan=0.0, posinf=np.inf,
-                                                                neginf=np.inf))
-                                           <= MAX_COORDINATE_M).all(axis=2)
+    seen = ~np.isnan(xyz).any(axis=2)  # missing samples are NaN; Inf is not missing
+    bad = seen & ~(np.abs(xyz) <= MAX_COORDINATE_M).all(axis=2)
     if not bad.any():
         return
-    share = bad.sum() / max(int((~np.isnan(xyz).any(axis=2)).sum()), 1)
+    share = bad.sum() / max(int(seen.sum()), 1)
     if share > 0.5:
         raise C3DReadError(f"{path}: most coordinates lie over {MAX_COORDINATE_M:g} m from the "
                            f"origin with POINT:UNITS '{units}': the unit is probably wrong")

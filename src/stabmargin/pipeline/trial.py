@@ -209,10 +209,8 @@ def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings
         err = (st.error_metrics(ref_mos, mos[window])
                if model != reference and not (gaps or ref_gaps) else none)
         for definition in settings.mos_peak_definitions:
-            idx = (ev.mos_peak_index(s[f"xcom_rel_{name}"], sign, window)
+            idx = (None if gaps else ev.mos_peak_index(s[f"xcom_rel_{name}"], sign, window)
                    if definition == "xcom_extreme" else peak_v)
-            if gaps:
-                idx = None
             rows.append({"model": model, "mos_peak_definition": definition,
                          "mos_peak_m": np.nan if idx is None else float(mos[idx]),
                          "mos_peak_frame": None if idx is None else first + idx,

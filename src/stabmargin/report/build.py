@@ -91,7 +91,9 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
     variants = "; ".join(f"{name} ({len(segs)} segments)" for name, segs in model.variants.items())
     paras = [
         f"Marker gaps of up to {pre['max_gap_s']:g} s were filled by cubic spline interpolation; longer "
-        "gaps were left missing and reported. Trajectories were low-pass filtered with a "
+        "gaps were left missing and reported; a model whose MoS is missing anywhere in a trial's "
+        "analysis window has no MoS_peak and no error metrics for that trial (never a peak taken "
+        "from the frames around the gap). Trajectories were low-pass filtered with a "
         f"{pre['filter_order']}th-order zero-lag Butterworth filter at {pre['cutoff_hz']:g} Hz "
         f"(a Butterworth design of order {pre['filter_order'] // 2} run forward and backward), "
         f"{correction}; series with "
