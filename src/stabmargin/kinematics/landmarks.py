@@ -18,7 +18,12 @@ one of:
 ``hip_joint_centre: {side: left|right}``
     Harrington et al. (2007, J Biomech 40:595–602) regression from LASI/RASI/LPSI/RPSI:
     in the pelvis frame (origin mid-ASIS), x = −0.24·PD − 9.9 mm, y = −0.30·PW − 10.9 mm,
-    z = ±(0.33·PW + 7.3) mm, PD = ASIS–PSIS depth, PW = inter-ASIS width.
+    z = ±(0.33·PW + 7.3) mm, PD = ASIS–PSIS depth, PW = inter-ASIS width;
+``plugin_gait: POINT``
+    a Vicon Plug-in Gait joint centre or segment point (``kinematics.plugin_gait``: Davis hip,
+    chord-function knee, ankle, elbow, wrist and hand centres, L5, C7, ...), from the markers
+    and the subject's measurements (``LandmarkResolver(subject=...)``: leg lengths, knee and
+    ankle widths, marker diameter, ...).
 """
 from __future__ import annotations
 
@@ -28,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from stabmargin.kinematics.plugin_gait import PluginGaitPoints, SubjectMeasurementError, point_markers
 from stabmargin.markers import MarkerData
 
 
@@ -65,8 +71,10 @@ class MarkerSet:
             elif isinstance(node, dict):
                 if "hip_joint_centre" in node:
                     walk(["LASI", "RASI", "LPSI", "RPSI"])
+                if "plugin_gait" in node:
+                    walk(point_markers(node["plugin_gait"]))
                 for key, value in node.items():
-                    if key not in ("side", "distance_m", "hip_joint_centre"):
+                    if key not in ("side", "distance_m", "hip_joint_centre", "plugin_gait"):
                         walk(value)
             elif isinstance(node, list):
                 for item in node:
@@ -118,6 +126,8 @@ class MarkerSet:
             parts = [node["offset"]["from"], node["offset"]["toward"]]
         elif "hip_joint_centre" in node:
             parts = ["LASI", "RASI", "LPSI", "RPSI"]
+        elif "plugin_gait" in node:
+            parts = point_markers(node["plugin_gait"])
         elif "cluster" in node:
             c = node["cluster"]
             parts = [*c["markers"], *([c["calibration_marker"]] if static else [])]
@@ -181,10 +191,15 @@ def harrington_hip_centres(lasi, rasi, lpsi, rpsi) -> tuple[np.ndarray, np.ndarr
 class LandmarkResolver:
     """Computes landmarks of one trial, caching each, with errors that name file and markers."""
 
-    def __init__(self, markerset: MarkerSet, data: MarkerData, calibration: dict | None = None):
+    def __init__(self, markerset: MarkerSet, data: MarkerData, calibration: dict | None = None,
+                 subject: dict | None = None):
+        """``subject``: the participant's measurements in SI (``kinematics.plugin_gait``), for
+        ``plugin_gait`` landmarks."""
         self.markerset, self.data = markerset, data
         self.calibration = calibration or {}
+        self.subject = dict(subject or {})
         self._cache: dict[str, np.ndarray] = {}
+        self._plugin_gait: PluginGaitPoints | None = None
 
     def __call__(self, name: str) -> np.ndarray:
         if name not in self._cache:
@@ -226,6 +241,16 @@ class LandmarkResolver:
             return left if d["hip_joint_centre"]["side"] == "left" else right
         if "cluster" in d:
             return self._cluster_point(d["cluster"], name)
+        if "plugin_gait" in d:
+            if self._plugin_gait is None:
+                self._plugin_gait = PluginGaitPoints(self, self.subject, self.data.source)
+            try:
+                return self._plugin_gait(d["plugin_gait"])
+            except SubjectMeasurementError as exc:
+                raise MarkerSetError(f"{exc} (landmark '{name}')") from None
+            except KeyError as exc:  # a marker the point needs, or an unknown point
+                raise MarkerSetError(f"{self.data.source}: landmark '{name}': "
+                                     f"{str(exc).strip(chr(39))}") from None
         raise MarkerSetError(f"marker set '{self.markerset.name}': landmark '{name}' has an unknown "
                              f"definition {d}")
 

@@ -1,4 +1,12 @@
-"""Segment models from YAML: segments, mass fractions and model variants (renormalised)."""
+"""Segment models from YAML: segments, mass fractions and model variants (renormalised).
+
+Keys of a segment-model file: ``name``, ``source``, ``segments`` (each: ``proximal`` and
+``distal`` landmark, ``mass_fraction`` of body mass, ``com_fraction`` of the way from proximal
+to distal; proximal = distal with ``com_fraction`` 0 puts the segment's mass at that point),
+``variants`` (each: ``description``, ``segments``), ``reference_model`` (default: the first
+variant) and ``extends`` (optional: a segment-model file, relative to this one, whose segments
+and variants this file keeps and adds to; its own entries win on a name clash).
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -28,12 +36,20 @@ class SegmentModel:
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> "SegmentModel":
-        spec = yaml.safe_load(Path(path).read_text())
+        path = Path(path)
+        spec = yaml.safe_load(path.read_text())
         segments = {name: Segment(name=name, **s) for name, s in spec["segments"].items()}
         variants = {name: list(v["segments"]) for name, v in spec["variants"].items()}
+        reference = spec.get("reference_model")
+        source = spec.get("source", "")
+        if "extends" in spec:
+            base = cls.from_yaml(path.parent / spec["extends"])
+            segments = {**base.segments, **segments}
+            variants = {**base.variants, **variants}
+            reference = reference or base.reference
+            source = f"{source} Extends {base.name}: {base.source}".strip()
         model = cls(name=spec["name"], segments=segments, variants=variants,
-                    reference=spec.get("reference_model", next(iter(variants))),
-                    source=spec.get("source", ""))
+                    reference=reference or next(iter(variants)), source=source)
         model.validate(path)
         return model
 

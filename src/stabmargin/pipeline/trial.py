@@ -103,13 +103,15 @@ def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, p
 
 def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
                calibration: dict | None = None,
-               contact: dict[str, np.ndarray] | None = None) -> Kinematics:
+               contact: dict[str, np.ndarray] | None = None,
+               subject: dict | None = None) -> Kinematics:
     """Filtered kinematics of one trial, with each foot's contact flags: from the markers
     (``pipeline.support.trial_contact``), or ``contact`` (side -> (n,) bool, e.g. from force
-    plates) where given."""
+    plates) where given. ``subject``: the participant's measurements (SI) for Plug-in Gait
+    landmarks (``kinematics.plugin_gait``)."""
     data = data.subset(markerset.referenced_markers())
     smooth, gaps, n_filled, n_dropped = preprocess(data, settings)
-    resolver = LandmarkResolver(markerset, smooth, calibration)
+    resolver = LandmarkResolver(markerset, smooth, calibration, subject)
     platform, platform_v, n_seen, n_markers = platform_trajectory(data, markerset.platform,
                                                                   settings)
     feet = {}
