@@ -127,7 +127,8 @@ def test_schema_holds_the_bounds_enumerations_and_columns_of_the_code_it_replace
     bounds = {col: (spec["allOf"][0]["minimum"], spec["allOf"][0]["maximum"])
               for col, spec in rows["participant"]["properties"].items()
               if spec.get("type") == "number"}
-    assert bounds == OLD_PLAUSIBLE
+    # the old columns keep their bounds (the subject measurements of issue 18/19 are new)
+    assert {col: bounds[col] for col in OLD_PLAUSIBLE} == OLD_PLAUSIBLE
     for col in bounds:
         assert rows["participant"]["properties"][col]["exclusiveMinimum"] == 0
     enums = {(kind, col): set(spec["enum"])

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from stabmargin.io.labels import LabelError, LabelRules, resolve_channels, subject_lists
+from stabmargin.io.processing import processing_values
 from stabmargin.io.tables import staged
 from stabmargin.markers import MarkerData
 
@@ -119,6 +120,7 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
         raw = np.asarray(c3d["data"]["points"], dtype=float)
         residuals = np.asarray(c3d["data"]["meta_points"]["residuals"], dtype=float)
         first_frame = int(c3d["header"]["points"]["first_frame"]) + 1
+        processing = processing_values(c3d["parameters"])  # subject measurements, SI
     except C3DReadError:
         raise
     except Exception as exc:  # ezc3d raises OSError/RuntimeError/IndexError with C++ messages
@@ -155,7 +157,8 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
         xyz = xyz @ rot.T
     return MarkerData(points_m=xyz, labels=labels, rate_hz=rate_hz, first_frame=first_frame,
                       source=str(path), meta={"units_in_file": units, "labels_in_file":
-                                              {c.label: c.original for c in channels}})
+                                              {c.label: c.original for c in channels},
+                                              "processing": processing})
 
 
 def _refuse_implausible(path: Path, xyz: np.ndarray, labels: list[str], units: str,

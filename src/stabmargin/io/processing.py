@@ -35,32 +35,11 @@ PROCESSING_PARAMETERS: dict[str, tuple[tuple[str, ...], float]] = {
 }
 
 
-def read_processing(path: str | Path) -> dict[str, float]:
-    """Subject measurements of one C3D file's ``PROCESSING`` group, in SI units.
-
-    Parameters
-    ----------
-    path : a C3D file.
-
-    Returns
-    -------
-    dict sheet name (``mass_kg``, ``height_m``, ``leg_length_left_m``, ...) -> value (kg or m),
-    only the measurements the file holds with a positive finite value; empty when the file has
-    no ``PROCESSING`` group (not an error: the participant sheet must then give what is needed).
-
-    Raises
-    ------
-    ValueError
-        The file cannot be read as C3D (naming the file).
-    """
-    import ezc3d
-
-    path = Path(path)
-    try:
-        params = ezc3d.c3d(str(path))["parameters"]
-    except Exception as exc:  # ezc3d raises C++ errors of several types
-        raise ValueError(f"{path}: unreadable C3D ({str(exc).strip() or type(exc).__name__})") from None
-    group = params.get("PROCESSING", {})
+def processing_values(parameters: dict) -> dict[str, float]:
+    """Subject measurements (SI) of an ezc3d ``parameters`` mapping's ``PROCESSING`` group:
+    sheet name -> value, only those present with a positive finite value (empty without the
+    group)."""
+    group = parameters.get("PROCESSING", {})
     out = {}
     for name, (keys, scale) in PROCESSING_PARAMETERS.items():
         for key in keys:
@@ -74,3 +53,32 @@ def read_processing(path: str | Path) -> dict[str, float]:
                     out[name] = value * scale
                 break
     return out
+
+
+def read_processing(path: str | Path) -> dict[str, float]:
+    """Subject measurements of one C3D file's ``PROCESSING`` group, in SI units.
+
+    Parameters
+    ----------
+    path : a C3D file.
+
+    Returns
+    -------
+    dict sheet name (``mass_kg``, ``height_m``, ``leg_length_left_m``, ...) -> value (kg or m),
+    only the measurements the file holds with a positive finite value; empty when the file has
+    no ``PROCESSING`` group (not an error: the participant sheet must then give what is needed).
+    ``io.c3d.read_c3d`` puts the same into ``MarkerData.meta["processing"]``.
+
+    Raises
+    ------
+    ValueError
+        The file cannot be read as C3D (naming the file).
+    """
+    import ezc3d
+
+    path = Path(path)
+    try:
+        params = ezc3d.c3d(str(path))["parameters"]
+    except Exception as exc:  # ezc3d raises C++ errors of several types
+        raise ValueError(f"{path}: unreadable C3D ({str(exc).strip() or type(exc).__name__})") from None
+    return processing_values(params)

@@ -67,7 +67,7 @@ def _typed(row: dict[str, str], schema: dict) -> dict:
     out = {}
     for col, text in row.items():
         spec = schema["properties"].get(col, {})
-        if text == "" and col not in schema["required"]:
+        if text == "" and (col not in schema["required"] or spec.get("x-may-be-empty")):
             continue
         out[col] = read.get(spec.get("type"), str)(text)
     return out
@@ -85,8 +85,15 @@ def _message(error: jsonschema.ValidationError, row: dict[str, str], typed: dict
 
 
 def _validator(kind: str) -> jsonschema.protocols.Validator:
-    # the row schema is referenced from the whole file so that its $refs resolve
-    return jsonschema.Draft202012Validator({"$defs": SCHEMA["$defs"], "$ref": f"#/$defs/{kind}"})
+    # the row schema is referenced from the whole file so that its $refs resolve; a column
+    # whose cells may be empty (x-may-be-empty: filled later, e.g. from the C3D file) is
+    # required in the header only
+    defs = dict(SCHEMA["$defs"])
+    row = dict(defs[kind])
+    row["required"] = [c for c in row["required"]
+                       if not row["properties"].get(c, {}).get("x-may-be-empty")]
+    defs[kind] = row
+    return jsonschema.Draft202012Validator({"$defs": defs, "$ref": f"#/$defs/{kind}"})
 
 
 def _where(path: Path, kind: str, i: int, row) -> str:
@@ -167,10 +174,12 @@ def load_sheets(participants_path: str | Path, trials_path: str | Path,
         cells = trials[col] if col in trials else pd.Series([""] * len(trials), index=trials.index)
         trials[col] = pd.to_numeric(cells.replace("", None), errors="coerce")
     people = people.copy()
-    for col in ("height_m", "mass_kg"):
-        people[col] = people[col].astype(float)
-    troch = people.get("trochanteric_height_m", pd.Series([""] * len(people)))
-    people["trochanteric_height_m"] = pd.to_numeric(troch.replace("", None), errors="coerce")
+    # every number column of the schema: a float, NaN where the cell is empty or the column
+    # absent (optional measurements, filled later from the C3D files where they hold them)
+    for col, spec in SCHEMA["$defs"]["participant"]["properties"].items():
+        if spec.get("type") == "number":
+            cells = people.get(col, pd.Series([""] * len(people), index=people.index))
+            people[col] = pd.to_numeric(cells.replace("", None), errors="coerce")
     return people, trials
 
 

@@ -15,6 +15,7 @@ from stabmargin.markers import MarkerData
 from stabmargin.kinematics.landmarks import MarkerSet, MarkerSetError, calibrate_clusters
 from stabmargin.pipeline.forceplates import empty_table, plates_table, read_plates
 from stabmargin.pipeline.points import points_table
+from stabmargin.pipeline.subject import subject_measurements
 from stabmargin.pipeline.support import hull_summary
 from stabmargin.pipeline.trial import (TrialSettings, kinematics, model_series,
                                        perturbation_outcomes, timeseries_table,
@@ -78,6 +79,8 @@ class Participant:
     troch_m: float
     troch_source: str
     plates: dict = field(default_factory=dict)  # trial -> ForcePlateData or None
+    subject_qc: dict = field(default_factory=dict)  # pipeline.subject: value and source each
+    leg_length_m: float = np.nan  # Hof's pendulum length where the sheet gives it
 
 
 def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> Participant:
@@ -89,6 +92,7 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     pid = participant["participant"]
     trials = trials[trials["include"]]
     data = read_all(trials, setup.axis_map, setup.markerset.referenced_markers(), setup.labels)
+    subject, subject_qc = subject_measurements(participant, trials, data)
     plates, problems = read_plates(trials, setup.axis_map, cfg["force_plates"])
     if problems:
         raise TrialInputError("\n".join(problems))
@@ -102,7 +106,8 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     kins = {}
     for row in trials.itertuples():
         try:
-            kins[row.trial] = kinematics(data[row.trial], setup.markerset, setup.settings, calibration)
+            kins[row.trial] = kinematics(data[row.trial], setup.markerset, setup.settings, calibration,
+                                         subject=subject)
         except (KeyError, MarkerSetError) as exc:
             raise TrialInputError(str(exc).strip("'\"")) from None
     troch = participant.get("trochanteric_height_m", np.nan)
@@ -112,7 +117,8 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
         source_trial = quiet[0].trial if quiet else trials.iloc[0]["trial"]
         troch = trochanteric_height(kins[source_trial], setup.markerset)
         troch_source = f"measured in trial '{source_trial}'"
-    return Participant(setup, pid, trials, kins, float(troch), troch_source, plates)
+    return Participant(setup, pid, trials, kins, float(troch), troch_source, plates, subject_qc,
+                       float(participant.get("leg_length_m", np.nan)))
 
 
 def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> dict[str, pd.DataFrame]:
@@ -130,7 +136,11 @@ def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     for row in trials.itertuples():
         if row.condition == "static":
             continue
-        _one_trial(setup, kins[row.trial], row, troch, tables)
+        _one_trial(setup, kins[row.trial], row, troch, tables, part.leg_length_m)
+        tables["qc"][-1] = tables["qc"][-1].assign(
+            **{f"subject_{k}": v for k, v in part.subject_qc.items()},
+            omega0_length=("leg_length_m (participant sheet)" if np.isfinite(part.leg_length_m)
+                           else "leg_factor x trochanteric height"))
         tables["points"].append(points_table(row.trial, kins[row.trial], setup.markerset))
         kin = kins[row.trial]  # force plates: their rows, and their QC columns on the QC row
         plates, plate_qc = plates_table(row.trial, part.plates.get(row.trial), kin.data.first_frame,
@@ -157,10 +167,11 @@ def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     return out
 
 
-def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
+def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict,
+               leg_length_m: float = np.nan) -> None:
     ids = {"trial": row.trial, "condition": row.condition, "direction": row.direction,
            "magnitude": row.magnitude}
-    series = model_series(kin, setup.model, setup.settings, troch_m)
+    series = model_series(kin, setup.model, setup.settings, troch_m, leg_length_m)
     ts = timeseries_table(kin, series)
     tables["timeseries"].append(ts.assign(**ids))
     summary = summary_rows(series, kin.data.rate_hz)

@@ -183,16 +183,20 @@ def trochanteric_height(kin: Kinematics, markerset: MarkerSet) -> float:
 
 
 def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
-                 troch_height_m: float) -> dict[str, dict[str, np.ndarray]]:
+                 troch_height_m: float, leg_length_m: float | None = None
+                 ) -> dict[str, dict[str, np.ndarray]]:
     """CoM, velocity relative to the platform, xCoM, MoS (AP and ML) and MoS_hull of every
     variant. The BoS of a frame — its per-axis extremes and its convex hull — is made of the
-    markers of the feet in contact (``kin.contact``) only."""
+    markers of the feet in contact (``kin.contact``) only. Hof's pendulum length is
+    ``leg_factor_ap``/``leg_factor_ml`` × ``troch_height_m``, or ``leg_length_m`` on both axes
+    where given (a measured leg length, participant sheet)."""
     rate = kin.data.rate_hz
     seg = segment_coms(model, kin.resolver)
     feet = contact_points(kin.feet_m, kin.contact)
     hull = st.bos_convex_hull(feet)
-    omega = {0: st.eigenfrequency(settings.leg_factor_ap * troch_height_m, settings.gravity_m_s2),
-             1: st.eigenfrequency(settings.leg_factor_ml * troch_height_m, settings.gravity_m_s2)}
+    lengths = ((leg_length_m, leg_length_m) if leg_length_m is not None and np.isfinite(leg_length_m)
+               else (settings.leg_factor_ap * troch_height_m, settings.leg_factor_ml * troch_height_m))
+    omega = {ax: st.eigenfrequency(length, settings.gravity_m_s2) for ax, length in enumerate(lengths)}
     bounds = {ax: st.bos_bounds(feet, ax) for ax in (0, 1)}
     out = {}
     for variant in model.variants:

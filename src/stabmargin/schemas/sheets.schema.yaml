@@ -43,16 +43,22 @@ $defs:
       # Plausible adult ranges (SI): a value outside is almost always a unit error (cm for m, g for
       # kg), hence a positive number first, then the range.
       height_m:
-        description: Standing height (m).
+        description: >-
+          Standing height (m). An empty cell is filled from the C3D PROCESSING group
+          (``Height``) of the participant's trials where it has one (the QC table says which).
         type: number
+        x-may-be-empty: true
         exclusiveMinimum: 0
         x-message: &positive "{column} '{value}' is not a positive number"
         allOf:
           - {minimum: 0.5, maximum: 2.5,
              x-message: &plausible "{column} {number:g} is outside the plausible range [{minimum:g}, {maximum:g}] (unit?)"}
       mass_kg:
-        description: Body mass (kg).
+        description: >-
+          Body mass (kg). An empty cell is filled from the C3D PROCESSING group (``Bodymass``)
+          of the participant's trials where it has one (the QC table says which).
         type: number
+        x-may-be-empty: true
         exclusiveMinimum: 0
         x-message: *positive
         allOf:
@@ -66,6 +72,160 @@ $defs:
         x-message: *positive
         allOf:
           - {minimum: 0.3, maximum: 1.5, x-message: *plausible}
+      # Subject measurements (issue 18/19): optional; an empty cell is filled from the C3D PROCESSING
+      # group of the participant's trials (stabmargin.io.processing), the sheet winning.
+      leg_length_m:
+        description: >-
+          Leg length (m) for Hof's pendulum: where given, omega0 = sqrt(g / leg_length_m) on both axes instead of sqrt(g / (stability.leg_factor_* x trochanteric height)). Not filled from the C3D file.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.3, maximum: 1.5, x-message: *plausible}
+      leg_length_left_m:
+        description: >-
+          Left leg length, ASIS to medial malleolus (m), for the Plug-in Gait hip centre (Davis 1991); empty - C3D PROCESSING LLegLength.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.3, maximum: 1.5, x-message: *plausible}
+      leg_length_right_m:
+        description: >-
+          Right leg length (m), as leg_length_left_m; empty - PROCESSING RLegLength.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.3, maximum: 1.5, x-message: *plausible}
+      knee_width_left_m:
+        description: >-
+          Left knee width (m), Plug-in Gait knee centre; empty - PROCESSING LKneeWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.03, maximum: 0.25, x-message: *plausible}
+      knee_width_right_m:
+        description: >-
+          Right knee width (m); empty - PROCESSING RKneeWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.03, maximum: 0.25, x-message: *plausible}
+      ankle_width_left_m:
+        description: >-
+          Left ankle width (m), Plug-in Gait ankle centre; empty - PROCESSING LAnkleWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.02, maximum: 0.2, x-message: *plausible}
+      ankle_width_right_m:
+        description: >-
+          Right ankle width (m); empty - PROCESSING RAnkleWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.02, maximum: 0.2, x-message: *plausible}
+      marker_diameter_m:
+        description: >-
+          Marker diameter (m), for the Plug-in Gait joint centres; empty - PROCESSING MarkerDiameter.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.003, maximum: 0.04, x-message: *plausible}
+      inter_asis_distance_m:
+        description: >-
+          Inter-ASIS distance (m), Plug-in Gait hip centre; empty - PROCESSING InterAsisDistance, else measured from LASI-RASI in each trial.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.1, maximum: 0.5, x-message: *plausible}
+      asis_trochanter_distance_left_m:
+        description: >-
+          Left ASIS-trochanter distance (m); empty - PROCESSING, else Davis' 0.1288 x leg length - 0.04856 m.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.0, maximum: 0.25, x-message: *plausible}
+      asis_trochanter_distance_right_m:
+        description: >-
+          Right ASIS-trochanter distance (m), as the left.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.0, maximum: 0.25, x-message: *plausible}
+      shoulder_offset_left_m:
+        description: >-
+          Left shoulder offset (m), Plug-in Gait shoulder centre; empty - PROCESSING LShoulderOffset.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.0, maximum: 0.2, x-message: *plausible}
+      shoulder_offset_right_m:
+        description: >-
+          Right shoulder offset (m); empty - PROCESSING RShoulderOffset.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.0, maximum: 0.2, x-message: *plausible}
+      elbow_width_left_m:
+        description: >-
+          Left elbow width (m), Plug-in Gait elbow centre; empty - PROCESSING LElbowWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.02, maximum: 0.2, x-message: *plausible}
+      elbow_width_right_m:
+        description: >-
+          Right elbow width (m); empty - PROCESSING RElbowWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.02, maximum: 0.2, x-message: *plausible}
+      wrist_width_left_m:
+        description: >-
+          Left wrist width (m), Plug-in Gait wrist centre; empty - PROCESSING LWristWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.01, maximum: 0.15, x-message: *plausible}
+      wrist_width_right_m:
+        description: >-
+          Right wrist width (m); empty - PROCESSING RWristWidth.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.01, maximum: 0.15, x-message: *plausible}
+      hand_thickness_left_m:
+        description: >-
+          Left hand thickness (m), Plug-in Gait hand; empty - PROCESSING LHandThickness.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.005, maximum: 0.1, x-message: *plausible}
+      hand_thickness_right_m:
+        description: >-
+          Right hand thickness (m); empty - PROCESSING RHandThickness.
+        type: number
+        exclusiveMinimum: 0
+        x-message: *positive
+        allOf:
+          - {minimum: 0.005, maximum: 0.1, x-message: *plausible}
       notes: {description: Free text., type: string}
   trial:
     description: One row of the trial sheet.
