@@ -48,6 +48,7 @@ landmarks:
   pig_hand_end_right:  {plugin_gait: hand_end_right}
   pig_c7:              {plugin_gait: c7}
   pig_thorax_origin:   {plugin_gait: thorax_origin}
+  pig_thorax_com:      {plugin_gait: thorax_com}
   pig_head_centre:     {plugin_gait: head_centre}
   pig_head_front:      {plugin_gait: head_front}
 trochanters: [hip_left, hip_right]   # no trochanter markers in Plug-in Gait: hip centres stand in

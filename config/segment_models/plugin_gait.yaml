@@ -16,7 +16,8 @@ source: >-
   from the shoulder centre; radius 0.016 at 0.430 from the elbow centre; hand 0.006 at
   0.506 x 0.75 = 0.3795 of wrist centre -> hand end (Dempster's wrist -> knuckle II at 0.75 of
   the PiG hand length, pyCGM2); thorax 0.355 at 0.63 of C7 -> L5 (C7 moved half a marker
-  diameter forward, PiG's thorax length); head 0.081 at the centre of the four head markers
+  diameter forward, L5 localised to the thorax: a point fixed in the thorax frame, its
+  coordinates the trial's mean; kinematics/plugin_gait.py `thorax_com`); head 0.081 at the centre of the four head markers
   (pyCGM: 0.506 of back -> front head). PiG_origins: the same masses at each segment's origin as
   Vicon Nexus 1.4 computed its CentreOfMass output (pelvis at mid-ASIS, femur at the knee centre,
   tibia and foot at the ankle centre, humerus at the elbow centre, radius at the wrist centre,
@@ -37,7 +38,7 @@ segments:
   pig_radius_right:  {proximal: pig_elbow_right,    distal: pig_wrist_right, mass_fraction: 0.016, com_fraction: 0.430}
   pig_hand_left:     {proximal: pig_wrist_left,     distal: pig_hand_end_left,  mass_fraction: 0.006, com_fraction: 0.3795}
   pig_hand_right:    {proximal: pig_wrist_right,    distal: pig_hand_end_right, mass_fraction: 0.006, com_fraction: 0.3795}
-  pig_thorax:      {proximal: pig_c7,           distal: pig_l5,           mass_fraction: 0.355,  com_fraction: 0.63}
+  pig_thorax:      {proximal: pig_thorax_com,   distal: pig_thorax_com,   mass_fraction: 0.355,  com_fraction: 0.0}
   pig_head:        {proximal: pig_head_centre,  distal: pig_head_centre,  mass_fraction: 0.081,  com_fraction: 0.0}
   # the same masses at the segment origins (Vicon Nexus 1.4's CentreOfMass; see source)
   pig_o_pelvis:      {proximal: pig_pelvis_origin, distal: pig_pelvis_origin, mass_fraction: 0.142, com_fraction: 0.0}

@@ -12,8 +12,13 @@ Vicon Nexus. What they showed (figures printed by the tests):
   physical CoM; the variant ``PiG_origins`` reproduces it, which checks the tool's Plug-in Gait
   joint centres against Vicon's.
 - pyCGM's movement trial (Nexus 2.6.1): ``CentreOfMass`` is Dempster's segment CoMs (variant
-  ``PiG``): ~1 mm SD from Vicon's outputs, what remains being the head and thorax, whose exact
-  Nexus definitions the guide leaves open.
+  ``PiG``). Segment by segment (each segment's CoM refitted as a free point fixed in Vicon's own
+  segment frame, the others as defined): only the thorax mattered — with the thorax CoM on the
+  moving C7 → L5 line the SD was 0.6-1.0 mm; fixed in the thorax frame ("L5 localised to the
+  thorax") it is 0.1-0.5 mm. The offset left (+1.8, +1.6, +3.6 mm) is the thorax's and head's
+  localisation: a free head point absorbs it, at (72, 11, 10) mm in Vicon's head frame, near
+  Vicon's 0.52 head lengths (81 mm) along the head's x axis from an origin the guide does not
+  tie to the head markers (here 46 mm below them); the tool keeps the four head markers' centre.
 """
 from pathlib import Path
 
