@@ -173,3 +173,13 @@ def test_plug_in_gait_joint_centres_equal_vicons(root, setup, trial):
             print(f"{Path(trial).name} {mine.format(s=s)} vs {label}: mean {np.nanmean(err):.2f} "
                   f"mm, max {np.nanmax(err):.2f} mm")
             assert np.nanmax(err) < tol_mm, (mine, s)
+
+
+def test_the_methods_text_states_the_plug_in_gait_model_only_where_it_is_used(root):
+    from stabmargin.config import load_config
+    from stabmargin.report.build import methods_text
+    for config, expected in (("config.plugin_gait.yaml", True), ("config.yaml", False)):
+        cfg = load_config(root / "config" / config)
+        text = " ".join(methods_text(cfg, SegmentModel.from_yaml(root / cfg["segment_model"])))
+        assert ("Davis et al. (1991)" in text) is expected, config
+        assert "leg_length_m" in text

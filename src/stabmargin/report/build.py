@@ -116,6 +116,25 @@ def _force_plate_methods(fp: dict) -> str:
             f"below {fp['cop_threshold_n']:g} N of vertical force.")
 
 
+def _plugin_gait_methods(model: SegmentModel) -> str | None:
+    """The Plug-in Gait paragraph, where the segment model has Plug-in Gait segments."""
+    if not any(s.proximal.startswith("pig_") for s in model.segments.values()):
+        return None
+    return (
+        "Plug-in Gait (variants with pig_ segments): Vicon's joint centres from the markers and the "
+        "subject's measurements — hip centres by Davis et al. (1991) from leg length, inter-ASIS "
+        "and ASIS–trochanter distances; knee, ankle, elbow, wrist and hand centres by Plug-in "
+        "Gait's chord function at half the knee, ankle, elbow, wrist width or hand thickness plus "
+        "the marker radius from the lateral marker — and Dempster's segment masses and CoM "
+        "locations as Plug-in Gait applies them (pelvis at 0.895 of the hip centres' midpoint → "
+        "L5, thorax at 0.63 of C7 → L5 fixed in the thorax frame, femur and tibia at 0.433, foot "
+        "at 0.5 of ankle centre → toe, humerus 0.436, radius 0.430, hand 0.3795, head at the head "
+        "markers' centre). The subject's measurements came from the participant sheet, an empty "
+        "cell filled from the C3D PROCESSING group of the participant's trials (the QC table "
+        "names the source of each value). PiG_origins places the same masses at the segment "
+        "origins, as Vicon Nexus 1.4 computed its CentreOfMass output; it is no physical CoM.")
+
+
 def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> list[str]:
     """Methods paragraphs generated from the configuration actually used."""
     pre, sta = cfg["preprocessing"], cfg["stability"]
@@ -135,9 +154,12 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"The whole-body centre of mass was computed under {len(model.variants)} segment models "
         f"({variants}) of the {model.name} model, mass fractions renormalised to sum to one. "
         "CoM velocity was taken by three-point central difference relative to the platform velocity.",
+        *filter(None, [_plugin_gait_methods(model)]),
         f"The extrapolated CoM used ω0 = √(g/ℓ), g = {sta['gravity_m_s2']:g} m/s², with "
         f"ℓ = {sta['leg_factor_ap']:g} × trochanteric height (anteroposterior) and "
-        f"{sta['leg_factor_ml']:g} × trochanteric height (mediolateral). "
+        f"{sta['leg_factor_ml']:g} × trochanteric height (mediolateral), or ℓ = the participant "
+        "sheet's leg length (leg_length_m) on both axes where the sheet gives one (QC column "
+        "omega0_length). "
         f"Foot contact: a foot was in contact in a frame when its lowest base-of-support marker "
         f"was less than {sta['contact_height_m']:g} m above the floor and moved slower than "
         f"{sta['contact_speed_m_s']:g} m/s relative to the platform; the floor was the platform "
