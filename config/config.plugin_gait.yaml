@@ -6,9 +6,9 @@ dataset:
   participants: data/real/participants.tsv
   trials: data/real/trials.tsv
 markerset: config/markersets/plugin_gait.yaml
-# the Winter variants of Study 1 (WFM the reference) plus Vicon Plug-in Gait's own CoM (PiG) and
-# Nexus 1.4's CentreOfMass definition (PiG_origins), from the subject measurements of the
-# participant sheet or the files' PROCESSING group (segment_models/plugin_gait.yaml)
+# the Winter variants of Study 1 (WFM the reference) plus Vicon Plug-in Gait's own CoM (PiG),
+# from the subject measurements of the participant sheet or the files' PROCESSING group
+# (segment_models/plugin_gait.yaml)
 segment_model: config/segment_models/plugin_gait.yaml
 fsr:
   enabled: false

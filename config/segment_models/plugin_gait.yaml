@@ -17,13 +17,11 @@ source: >-
   0.506 x 0.75 = 0.3795 of wrist centre -> hand end (Dempster's wrist -> knuckle II at 0.75 of
   the PiG hand length, pyCGM2); thorax 0.355 at 0.63 of C7 -> L5 (C7 moved half a marker
   diameter forward, L5 localised to the thorax: a point fixed in the thorax frame, its
-  coordinates the trial's mean; kinematics/plugin_gait.py `thorax_com`); head 0.081 at the centre of the four head markers
-  (pyCGM: 0.506 of back -> front head). PiG_origins: the same masses at each segment's origin as
-  Vicon Nexus 1.4 computed its CentreOfMass output (pelvis at mid-ASIS, femur at the knee centre,
-  tibia and foot at the ankle centre, humerus at the elbow centre, radius at the wrist centre,
-  hand at its end, thorax at its origin by CLAV, head at the front head markers' midpoint):
-  verified to 0.01 mm against the CentreOfMass of both BTKData Nexus 1.4 files from their own
-  segment outputs; not a physical CoM — kept to check the joint centres against Vicon's.
+  coordinates the trial's mean; kinematics/plugin_gait.py `thorax_com`); head 0.081 at the centre
+  of the four head markers (pyCGM: 0.506 of back -> front head). Against Vicon Nexus 2.6's
+  CentreOfMass (pyCGM's movement trial): SD 0.13-0.47 mm per axis, progression removed, mean
+  offset <= 3.6 mm (tests/unit/test_plugin_gait_com.py). Vicon Nexus 1.4 computed its
+  CentreOfMass differently: see plugin_gait_nexus14.yaml.
 segments:
   pig_pelvis:      {proximal: pig_hip_mid,      distal: pig_l5,           mass_fraction: 0.142,  com_fraction: 0.895}
   pig_femur_left:  {proximal: pig_hip_left,     distal: pig_knee_left,    mass_fraction: 0.100,  com_fraction: 0.433}
@@ -40,20 +38,6 @@ segments:
   pig_hand_right:    {proximal: pig_wrist_right,    distal: pig_hand_end_right, mass_fraction: 0.006, com_fraction: 0.3795}
   pig_thorax:      {proximal: pig_thorax_com,   distal: pig_thorax_com,   mass_fraction: 0.355,  com_fraction: 0.0}
   pig_head:        {proximal: pig_head_centre,  distal: pig_head_centre,  mass_fraction: 0.081,  com_fraction: 0.0}
-  # the same masses at the segment origins (Vicon Nexus 1.4's CentreOfMass; see source)
-  pig_o_pelvis:      {proximal: pig_pelvis_origin, distal: pig_pelvis_origin, mass_fraction: 0.142, com_fraction: 0.0}
-  pig_o_femur_left:  {proximal: pig_knee_left,  distal: pig_knee_left,  mass_fraction: 0.100, com_fraction: 0.0}
-  pig_o_femur_right: {proximal: pig_knee_right, distal: pig_knee_right, mass_fraction: 0.100, com_fraction: 0.0}
-  pig_o_shank_foot_left:  {proximal: pig_ankle_left,  distal: pig_ankle_left,  mass_fraction: 0.061, com_fraction: 0.0}
-  pig_o_shank_foot_right: {proximal: pig_ankle_right, distal: pig_ankle_right, mass_fraction: 0.061, com_fraction: 0.0}
-  pig_o_humerus_left:  {proximal: pig_elbow_left,  distal: pig_elbow_left,  mass_fraction: 0.028, com_fraction: 0.0}
-  pig_o_humerus_right: {proximal: pig_elbow_right, distal: pig_elbow_right, mass_fraction: 0.028, com_fraction: 0.0}
-  pig_o_radius_left:   {proximal: pig_wrist_left,  distal: pig_wrist_left,  mass_fraction: 0.016, com_fraction: 0.0}
-  pig_o_radius_right:  {proximal: pig_wrist_right, distal: pig_wrist_right, mass_fraction: 0.016, com_fraction: 0.0}
-  pig_o_hand_left:     {proximal: pig_hand_end_left,  distal: pig_hand_end_left,  mass_fraction: 0.006, com_fraction: 0.0}
-  pig_o_hand_right:    {proximal: pig_hand_end_right, distal: pig_hand_end_right, mass_fraction: 0.006, com_fraction: 0.0}
-  pig_o_thorax:      {proximal: pig_thorax_origin, distal: pig_thorax_origin, mass_fraction: 0.355, com_fraction: 0.0}
-  pig_o_head:        {proximal: pig_head_front,    distal: pig_head_front,    mass_fraction: 0.081, com_fraction: 0.0}
 variants:
   PiG:
     description: Vicon Plug-in Gait, Dempster's 15 segments on PiG's joint centres (Nexus 2)
@@ -61,9 +45,3 @@ variants:
                pig_foot_left, pig_foot_right, pig_humerus_left, pig_humerus_right,
                pig_radius_left, pig_radius_right, pig_hand_left, pig_hand_right, pig_thorax,
                pig_head]
-  PiG_origins:
-    description: Plug-in Gait's masses at the segment origins (Vicon Nexus 1.4's CentreOfMass)
-    segments: [pig_o_pelvis, pig_o_femur_left, pig_o_femur_right, pig_o_shank_foot_left,
-               pig_o_shank_foot_right, pig_o_humerus_left, pig_o_humerus_right,
-               pig_o_radius_left, pig_o_radius_right, pig_o_hand_left, pig_o_hand_right,
-               pig_o_thorax, pig_o_head]

@@ -1,4 +1,5 @@
-"""The Plug-in Gait CoM model (``segment_models/plugin_gait.yaml``) against Vicon's own outputs.
+"""The Plug-in Gait CoM model (``segment_models/plugin_gait.yaml``; ``plugin_gait_nexus14.yaml``
+adds Nexus 1.4's definition) against Vicon's own outputs.
 
 Independent truths: each real file's ``CentreOfMass`` point and its Plug-in Gait segment outputs
 (``LFEO`` ... : origin ``O`` and axis points ``A``/``L``/``P`` of every segment), written by
@@ -51,7 +52,8 @@ PIG_MASS = {"PEL": 0.142, "LFE": 0.1, "RFE": 0.1, "LTI": 0.0465, "RTI": 0.0465, 
 @pytest.fixture(scope="module")
 def setup(root):
     return (MarkerSet.from_yaml(root / "config/markersets/plugin_gait.yaml"),
-            SegmentModel.from_yaml(root / "config/segment_models/plugin_gait.yaml"))
+            # the example's model (Winter variants + PiG) extended by Nexus 1.4's definition
+            SegmentModel.from_yaml(root / "config/segment_models/plugin_gait_nexus14.yaml"))
 
 
 def subject(root, trial: str) -> dict:

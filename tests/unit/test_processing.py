@@ -124,5 +124,5 @@ def test_a_sheet_leg_length_sets_omega0(processed):
     assert qc["omega0_ap_rad_s"] == pytest.approx(math.sqrt(9.81 / 0.90))
     assert qc["omega0_ml_rad_s"] == pytest.approx(math.sqrt(9.81 / 0.90))
     assert qc["omega0_length"] == "leg_length_m (participant sheet)"
-    assert set(processed["outcomes"]["model"]) >= {"WFM", "PiG", "PiG_origins"}
+    assert set(processed["outcomes"]["model"]) == {"WFM", "NAr", "HTP", "CoMp", "PiG"}
     assert isinstance(processed["qc"], pd.DataFrame)

@@ -52,7 +52,7 @@ def test_plugin_gait_example_end_to_end(pig_run):
     outcomes = pd.read_parquet(results / "trial_outcomes.parquet")
     qc = pd.read_parquet(results / "qc.parquet")
     assert set(outcomes["participant"]) == {"BTK01", "PYCGM01"}
-    assert set(outcomes["model"]) == {"WFM", "NAr", "HTP", "CoMp", "PiG", "PiG_origins"}
+    assert set(outcomes["model"]) == {"WFM", "NAr", "HTP", "CoMp", "PiG"}
     assert outcomes["mos_ml_mean_m"].notna().all()
     assert {"n_gaps_filled", "n_gaps_left", "cfg_cutoff_hz"} <= set(qc.columns)
     assert (workdir / "results/plugin_gait/logs/study1/participants/BTK01.log").exists()

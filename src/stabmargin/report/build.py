@@ -131,8 +131,10 @@ def _plugin_gait_methods(model: SegmentModel) -> str | None:
         "at 0.5 of ankle centre → toe, humerus 0.436, radius 0.430, hand 0.3795, head at the head "
         "markers' centre). The subject's measurements came from the participant sheet, an empty "
         "cell filled from the C3D PROCESSING group of the participant's trials (the QC table "
-        "names the source of each value). PiG_origins places the same masses at the segment "
-        "origins, as Vicon Nexus 1.4 computed its CentreOfMass output; it is no physical CoM.")
+        "names the source of each value)." + (
+            " PiG_origins places the same masses at the segment origins, as Vicon Nexus 1.4 "
+            "computed its CentreOfMass output; it is no physical CoM."
+            if "PiG_origins" in model.variants else ""))
 
 
 def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> list[str]:
