@@ -5,7 +5,10 @@ The definitions are Vicon's published ones (Plug-in Gait Reference Guide: "Lower
 ``pyCGM.py``: ``pelvisJointCenter``, ``hipJointCenter``, ``kneeJointCenter``,
 ``ankleJointCenter``, ``findJointC``, ``handJointCenter``; ``kinetics.py``: ``find_L5``,
 ``get_kinetics``) implements them; the code here is written from those definitions, not copied.
-Every length is in metres; every point (n_frames, 3) in the lab frame.
+Every length is in metres; every point (n_frames, 3) in the lab frame. Against Vicon's own
+segment outputs in three real files (``tests/unit/test_plugin_gait_com.py``): hip, knee and ankle
+centres, the pelvis origin's hip midpoint and the thorax origin equal Vicon's to < 0.01 mm, wrist
+centre and hand end to < 0.35 mm; shoulder 3-8 mm and, through it, elbow 0.5-4 mm.
 
 Points (names for the ``plugin_gait`` landmark of a marker set, side ``left``/``right``):
 
