@@ -126,3 +126,22 @@ def test_a_sheet_leg_length_sets_omega0(processed):
     assert qc["omega0_length"] == "leg_length_m (participant sheet)"
     assert set(processed["outcomes"]["model"]) == {"WFM", "NAr", "HTP", "CoMp", "PiG"}
     assert isinstance(processed["qc"], pd.DataFrame)
+
+
+def test_static_trials_are_searched_first_and_only_positive_values_count():
+    from stabmargin.markers import MarkerData
+    from stabmargin.pipeline.subject import subject_measurements
+
+    def trial(processing):
+        return MarkerData(np.zeros((1, 0, 3)), [], 100.0, meta={"processing": processing})
+    trials = pd.DataFrame({"trial": ["walk", "static"], "condition": ["gait", "static"]})
+    data = {"walk": trial({"knee_width_left_m": 0.120, "inter_asis_distance_m": 0.25}),
+            "static": trial({"knee_width_left_m": 0.105})}  # Vicon's 0 is never read
+    person = pd.Series({"participant": "S01", "mass_kg": 70.0, "height_m": np.nan})
+    values, qc = subject_measurements(person, trials, data)
+    assert values == {"mass_kg": 70.0, "knee_width_left_m": 0.105, "inter_asis_distance_m": 0.25}
+    assert qc["knee_width_left_m_source"] == "C3D PROCESSING (trial 'static')"
+    assert qc["inter_asis_distance_m_source"] == "C3D PROCESSING (trial 'walk')"
+    assert qc["mass_kg_source"] == "participant sheet"
+    assert np.isnan(qc["height_m"]) and qc["height_m_source"] == "none"
+    assert "ankle_width_left_m" not in qc  # neither source: not in the QC table

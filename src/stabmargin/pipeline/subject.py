@@ -34,9 +34,9 @@ def subject_measurements(participant: pd.Series, trials: pd.DataFrame,
     Returns
     -------
     values : measurement -> value (SI), only those found.
-    qc : ``<measurement>`` -> value (NaN where none) and ``<measurement>_source`` ->
-        ``participant sheet``, ``C3D PROCESSING (trial '<trial>')`` or ``none``, for every
-        measurement of :data:`MEASUREMENTS`.
+    qc : ``<measurement>`` -> value and ``<measurement>_source`` -> ``participant sheet`` or
+        ``C3D PROCESSING (trial '<trial>')``, for each measurement found, and for mass and
+        height always (NaN and ``none`` where neither gives them).
     """
     order = sorted(range(len(trials)), key=lambda i: trials.iloc[i]["condition"]
                    not in ("static", "quiet"))
@@ -55,5 +55,6 @@ def subject_measurements(participant: pd.Series, trials: pd.DataFrame,
                     break
         if np.isfinite(value):
             values[key] = value
-        qc[key], qc[f"{key}_source"] = value, source
+        if np.isfinite(value) or key in ("mass_kg", "height_m"):
+            qc[key], qc[f"{key}_source"] = value, source
     return values, qc
