@@ -131,7 +131,8 @@ def test_inspect_lists_events_plates_and_unresolved_landmarks(data_dir, tmp_path
     for text in ("320 (143-462) at 100 Hz", "subjects KUO; label prefixes '251112_KUO_'",
                  "LFHD <- 251112_KUO_LFHD", "events   10", "1.470 s  Foot Strike (Right)",
                  "force plates 2 (type 2, 2)", "analog channels 38 at 1000 Hz",
-                 "13 of 17 landmarks resolve",
+                 "25 of 39 landmarks resolve",  # 17 of the Winter models + 22 Plug-in Gait
+                 "MISSING pig_knee_left: lacks LASI",
                  "MISSING hip_left: lacks LASI (LASI: closest LASIS"):
         assert text in out, out
 
