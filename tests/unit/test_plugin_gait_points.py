@@ -58,5 +58,6 @@ def test_plugin_gait_landmarks_name_the_markers_they_need(root):
     labels = [m for m in used if m != "LTIB"]
     missing = ms.unresolved(labels)
     assert missing["pig_ankle_left"] == ["LTIB"] and "pig_ankle_right" not in missing
-    with pytest.raises(KeyError):
-        point_markers("elbow_middle")
+    for bad in ("elbow_middle", "knee", "pelvis"):
+        with pytest.raises(KeyError):
+            point_markers(bad)

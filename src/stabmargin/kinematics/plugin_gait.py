@@ -165,12 +165,13 @@ class PluginGaitPoints:
     def __call__(self, name: str) -> np.ndarray:
         if name not in self._cache:
             method, side = (name.rsplit("_", 1) + [""])[:2]
-            if side in SIDES:
+            if side in SIDES and method in SIDED_POINTS:
                 self._cache[name] = getattr(self, f"_{method}")(side)
-            elif hasattr(self, f"_{name}"):
+            elif name in POINT_MARKERS and name not in SIDED_POINTS:
                 self._cache[name] = getattr(self, f"_{name}")()
             else:
-                raise KeyError(f"'{name}' is not a Plug-in Gait point")
+                raise KeyError(f"'{name}' is not a Plug-in Gait point (one of "
+                               f"{', '.join(sorted(POINT_MARKERS))}, sided ones with _left/_right)")
         return self._cache[name]
 
     @property
@@ -314,9 +315,18 @@ POINT_MARKERS = {
 }
 
 
+#: the points that exist once per side (``<point>_left``, ``<point>_right``)
+SIDED_POINTS = {"hip", "knee", "ankle", "toe", "shoulder", "elbow", "wrist", "hand", "hand_end"}
+
+
 def point_markers(name: str) -> list[str]:
     """The marker labels Plug-in Gait point ``name`` needs (KeyError for an unknown point)."""
     base, side = (name.rsplit("_", 1) + [""])[:2]
-    if side in SIDES and base in POINT_MARKERS:
+    if side in SIDES and base in SIDED_POINTS:
         return [m if m in _UNSIDED else SIDES[side] + m for m in POINT_MARKERS[base]]
+    if name in SIDED_POINTS:
+        raise KeyError(f"Plug-in Gait point '{name}' needs a side (_left or _right)")
+    if name not in POINT_MARKERS:
+        raise KeyError(f"'{name}' is not a Plug-in Gait point (one of "
+                       f"{', '.join(sorted(POINT_MARKERS))}, sided ones with _left/_right)")
     return list(POINT_MARKERS[name])
