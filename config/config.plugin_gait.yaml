@@ -11,3 +11,6 @@ fsr:
   enabled: false
 results_dir: results/plugin_gait
 reports_dir: reports/plugin_gait
+stability:
+  # these files have no platform markers (walking on the lab floor): CoM velocity in the lab
+  velocity_frame: lab

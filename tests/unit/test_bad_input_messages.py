@@ -76,9 +76,22 @@ def test_a_perturbation_without_platform_markers_says_so(study, capsys):
     data, cfg, tmp_path = study
     path = _trial_file(data, "left")
     _rewrite(path, keep=lambda m: not m.startswith("PLT"))
+    cfg["stability"] = dict(cfg["stability"], velocity_frame="lab")
     err = _process(cfg, tmp_path, capsys)
     assert f"{path.name}: no perturbation onset — the file has none of the marker set's " \
-           "platform markers" in err
+           "platform markers, so the platform's motion is unknown; give the onset in the trial " \
+           "sheet (onset_frame, a C3D frame number) or as a C3D event named by " \
+           "stability.events.onset" in err
+
+
+def test_velocity_relative_to_an_untracked_platform_is_an_error_that_suggests_lab(study, capsys):
+    data, cfg, tmp_path = study
+    path = _trial_file(data, "left")
+    _rewrite(path, keep=lambda m: not m.startswith("PLT"))
+    err = _process(cfg, tmp_path, capsys)  # the default stability.velocity_frame: platform
+    assert f"{path.name}: stability.velocity_frame is 'platform' but the trial has no platform " \
+           "marker of marker set 'thesis' (PLT1, PLT2, PLT3, PLT4)" in err
+    assert "set stability.velocity_frame: lab" in err
 
 
 def test_a_trial_that_ends_before_the_platform_moves_gives_speed_and_duration(study, capsys):

@@ -129,7 +129,7 @@ def test_inspect_lists_events_plates_and_unresolved_landmarks(data_dir, tmp_path
                  str(root / "config/markersets/plugin_gait.yaml")]) == 0
     out = capsys.readouterr().out
     for text in ("320 (143-462) at 100 Hz", "subjects KUO; label prefixes '251112_KUO_'",
-                 "LFHD <- 251112_KUO_LFHD", "events   10", "1.470 s  Foot Strike (Right)",
+                 "LFHD <- 251112_KUO_LFHD", "events   10", "1.470 s  frame 148  Foot Strike (Right)",
                  "force plates 2 (type 2, 2)", "analog channels 38 at 1000 Hz",
                  "13 of 17 landmarks resolve",
                  "MISSING hip_left: lacks LASI (LASI: closest LASIS"):
@@ -169,5 +169,7 @@ def test_summary_reads_flat_event_times_without_the_samples(root):
 
     s = read_c3d_summary(root / "data/real/btk-pig/PiG_Motion-FlatFoot-Full.c3d")
     assert (s.n_frames, s.first_frame, s.rate_hz, s.subjects) == (315, 148, 100.0, ["BELT_C"])
-    assert len(s.events) == 12 and s.events[0][:2] == ("Foot Strike", "Right")
-    assert s.events[0][2] == pytest.approx(1.53, abs=1e-6)
+    assert len(s.events) == 12 and (s.events[0].label, s.events[0].context) == ("Foot Strike", "Right")
+    assert s.events[0].time_s == pytest.approx(1.53, abs=1e-6)
+    # time 0 is frame 1: every event of the cropped trial (frames 148-462) falls inside it
+    assert s.events[0].frame == 154 and s.events[-1].frame == 460

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stabmargin.io.c3d_events import read_events
 from stabmargin.io.labels import LabelError, LabelRules, resolve_channels, subject_lists
 from stabmargin.io.tables import staged
 from stabmargin.markers import MarkerData
@@ -98,6 +99,7 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
     labels : label rules (``io.labels.LabelRules``, or the configuration's ``labels`` section):
         prefix to strip, rename map, subject to read. The returned labels are marker-set labels;
         ``meta["labels_in_file"]`` maps each to the label written in the file.
+        ``meta["events"]`` holds the file's EVENT group (``io.c3d_events.C3DEvent``, by time).
 
     Raises
     ------
@@ -119,6 +121,7 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
         raw = np.asarray(c3d["data"]["points"], dtype=float)
         residuals = np.asarray(c3d["data"]["meta_points"]["residuals"], dtype=float)
         first_frame = int(c3d["header"]["points"]["first_frame"]) + 1
+        events = read_events(c3d["parameters"], rate_hz)
     except C3DReadError:
         raise
     except Exception as exc:  # ezc3d raises OSError/RuntimeError/IndexError with C++ messages
@@ -154,7 +157,8 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
     if not np.array_equal(rot, np.eye(3)):
         xyz = xyz @ rot.T
     return MarkerData(points_m=xyz, labels=labels, rate_hz=rate_hz, first_frame=first_frame,
-                      source=str(path), meta={"units_in_file": units, "labels_in_file":
+                      source=str(path), meta={"units_in_file": units, "events": events,
+                                              "labels_in_file":
                                               {c.label: c.original for c in channels}})
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from stabmargin.io.c3d import C3DReadError, header_words
+from stabmargin.io.c3d_events import C3DEvent, read_events
 from stabmargin.io.labels import Channel, LabelError, LabelRules, resolve_channels, subject_lists
 
 
@@ -32,7 +33,8 @@ class C3DSummary:
     rate_hz : POINT:RATE (Hz).
     units : POINT:UNITS as written.
     subjects : SUBJECTS:NAMES; ``label_prefixes`` SUBJECTS:LABEL_PREFIXES.
-    events : (label, context, time in s) of the EVENT group, by time.
+    events : the EVENT group's events (``io.c3d_events.C3DEvent``: label, context, time, frame),
+        by time.
     force_plates : FORCE_PLATFORM:TYPE of each plate used.
     analog_channels, analog_rate_hz : ANALOG:USED and ANALOG:RATE (Hz; 0 without analogs).
     """
@@ -45,7 +47,7 @@ class C3DSummary:
     units: str
     subjects: list[str] = field(default_factory=list)
     label_prefixes: list[str] = field(default_factory=list)
-    events: list[tuple[str, str, float]] = field(default_factory=list)
+    events: list[C3DEvent] = field(default_factory=list)
     force_plates: list[int] = field(default_factory=list)
     analog_channels: int = 0
     analog_rate_hz: float = 0.0
@@ -120,7 +122,7 @@ def read_c3d_summary(path: str | Path, rules: LabelRules | dict | None = None,
         units = (_strings(point, "UNITS") or [""])[0]
         first, last = int(header["first_frame"]) + 1, int(header["last_frame"]) + 1
         prefixes, names = subject_lists(par)
-        events = _events(par["EVENT"]) if "EVENT" in par else []
+        events = read_events(par, rate_hz)
         plates = ([int(t) for t in _numbers(par["FORCE_PLATFORM"], "TYPE").ravel()]
                   if "FORCE_PLATFORM" in par else [])
         used = int(_numbers(par["FORCE_PLATFORM"], "USED").ravel()[0]) if plates else 0
@@ -140,19 +142,3 @@ def read_c3d_summary(path: str | Path, rules: LabelRules | dict | None = None,
         raise C3DReadError(f"{path}: {exc}") from None
     return C3DSummary(path, channels, first, last, rate_hz, units, names, prefixes, events,
                       plates[:used], n_analog, analog_rate)
-
-
-def _events(group) -> list[tuple[str, str, float]]:
-    """(label, context, time s) of each event; EVENT:TIMES holds (minutes, seconds) pairs."""
-    labels, contexts = _strings(group, "LABELS"), _strings(group, "CONTEXTS")
-    times = _numbers(group, "TIMES")
-    if times.ndim == 2 and times.shape[0] == 2:
-        seconds = 60.0 * times[0] + times[1]
-    elif times.ndim == 1 and times.size == 2 * len(labels):  # some files: flat (min, s) pairs
-        seconds = 60.0 * times[0::2] + times[1::2]
-    else:
-        seconds = times.ravel()
-    n = min(len(labels), len(seconds))
-    contexts = contexts + [""] * (n - len(contexts))
-    return sorted(((labels[i], contexts[i], float(seconds[i])) for i in range(n)),
-                  key=lambda e: e[2])

@@ -64,7 +64,8 @@ def describe(summary: C3DSummary, markerset: MarkerSet | None = None) -> list[st
     out += _wrap([c.label if c.label == c.original else f"{c.label} <- {c.original}"
                   for c in s.channels])
     out.append(f"  events   {len(s.events)}")
-    out += [f"    {t:8.3f} s  {label} ({context or 'no context'})" for label, context, t in s.events]
+    out += [f"    {e.time_s:8.3f} s  frame {e.frame}  {e.label} ({e.context or 'no context'})"
+            for e in s.events]
     out.append(f"  force plates {len(s.force_plates)}" + (
         f" (type {', '.join(map(str, s.force_plates))})" if s.force_plates else ""))
     out.append(f"  analog channels {s.analog_channels}" +

@@ -99,12 +99,17 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
             raise TrialInputError(f"participant {pid}: marker set '{setup.markerset.name}' has "
                                   "cluster-defined landmarks but no static trial is listed")
         calibration = calibrate_clusters(setup.markerset, data[static.iloc[0]["trial"]])
-    kins = {}
-    for row in trials.itertuples():
+    kins, static_floor = {}, None
+    # the static trial first: without platform markers its feet give the floor of every trial
+    for row in sorted(trials.itertuples(), key=lambda r: r.condition != "static"):
         try:
-            kins[row.trial] = kinematics(data[row.trial], setup.markerset, setup.settings, calibration)
+            kins[row.trial] = kin = kinematics(data[row.trial], setup.markerset, setup.settings,
+                                               calibration, static_floor=static_floor)
         except (KeyError, MarkerSetError) as exc:
             raise TrialInputError(str(exc).strip("'\"")) from None
+        if row.condition == "static" and static_floor is None and np.isfinite(kin.floor_z_m).any():
+            static_floor = (float(np.nanmedian(kin.floor_z_m)), row.trial)
+        _check_velocity_frame(setup, kin, row)
     troch = participant.get("trochanteric_height_m", np.nan)
     troch_source = "participant sheet"
     if not np.isfinite(troch):
@@ -113,6 +118,18 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
         troch = trochanteric_height(kins[source_trial], setup.markerset)
         troch_source = f"measured in trial '{source_trial}'"
     return Participant(setup, pid, trials, kins, float(troch), troch_source, plates)
+
+
+def _check_velocity_frame(setup: Setup, kin, row) -> None:
+    """The CoM velocity relative to a platform whose motion is unknown would silently be the lab
+    velocity: with no platform marker in the trial, ``stability.velocity_frame`` must say lab."""
+    if setup.settings.velocity_frame == "platform" and not kin.platform_qc["platform_markers_used"]:
+        listed = ", ".join(setup.markerset.platform) or "none: platform: []"
+        raise TrialInputError(
+            f"{kin.data.source}: stability.velocity_frame is 'platform' but the trial has no "
+            f"platform marker of marker set '{setup.markerset.name}' ({listed}), so the "
+            "platform's velocity is unknown; set stability.velocity_frame: lab (CoM velocity in "
+            "the lab frame: a fixed floor, or a platform whose motion is not tracked)")
 
 
 def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame) -> dict[str, pd.DataFrame]:
@@ -186,7 +203,8 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
         "n_samples_filled": kin.n_filled, "n_samples_dropped_by_filter": kin.n_dropped_by_filter,
         "never_seen_markers": ",".join(m for m, j in zip(kin.data.labels, range(len(kin.data.labels)))
                                        if np.isnan(kin.data.points_m[:, j]).all()),
-        **kin.platform_qc,
+        **kin.platform_qc, "floor_source": kin.floor_source,
+        "velocity_frame": setup.settings.velocity_frame,
         **contact_qc(kin.contact),
         "omega0_ap_rad_s": series["_omega"]["ap"], "omega0_ml_rad_s": series["_omega"]["ml"],
         **{k: v for k, v in events.items() if k not in ("stepped",)},

@@ -16,19 +16,27 @@ from stabmargin.stability import contact as ct
 def trial_contact(feet_m: dict[str, np.ndarray], platform_m: np.ndarray,
                   platform_velocity_m_s: np.ndarray, has_platform: bool, rate_hz: float,
                   height_threshold_m: float, speed_threshold_m_s: float,
-                  contact: dict[str, np.ndarray] | None = None
+                  contact: dict[str, np.ndarray] | None = None,
+                  floor_z_m: float | None = None
                   ) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """Contact flags per foot (side -> (n,) bool) and the floor height (n,) m of one trial.
 
     ``contact``, if given, decides instead of the markers (one (n,) bool array per side of
-    ``feet_m``; e.g. from force plates): it is checked and returned as it is.
+    ``feet_m``; e.g. from force plates): it is checked and returned as it is. ``floor_z_m``,
+    if given, is the floor height of a trial without platform markers (measured in the
+    participant's static trial, :func:`static_floor`); the platform markers, where there are
+    any, always decide. Without either, the floor is measured in the trial's own quiet frames
+    (``stability.contact.floor_height``).
     """
     n = len(platform_m)
     speed = {side: np.linalg.norm(central_difference(f.reshape(n, -1), rate_hz).reshape(f.shape)
                                   - platform_velocity_m_s[:, None, :], axis=-1)
              for side, f in feet_m.items()}
-    floor = ct.floor_height(feet_m, platform_m[:, 2] if has_platform else None, speed,
-                            speed_threshold_m_s)
+    if not has_platform and floor_z_m is not None:
+        floor = np.full(n, float(floor_z_m))
+    else:
+        floor = ct.floor_height(feet_m, platform_m[:, 2] if has_platform else None, speed,
+                                speed_threshold_m_s)
     if contact is not None:
         out = {}
         for side in feet_m:

@@ -17,6 +17,7 @@ from stabmargin.kinematics.filtering import central_difference, fill_gaps, gap_t
 from stabmargin.kinematics.platform import platform_position
 from stabmargin.stability.contact import contact_points
 from stabmargin.pipeline.support import hull_window, trial_contact
+from stabmargin.pipeline.window import analysis_window, find_onset, no_onset_message  # noqa: F401
 
 # keys added since issue 17 take their defaults from the schema, the only source of defaults
 _STABILITY = schema_defaults("stability")
@@ -41,6 +42,10 @@ class TrialSettings:
     step_threshold_m: float = 0.05
     contact_height_m: float = _STABILITY["contact_height_m"]
     contact_speed_m_s: float = _STABILITY["contact_speed_m_s"]
+    velocity_frame: str = _STABILITY["velocity_frame"]
+    event_onset: str | None = None     # stability.events: EVENT labels of onset and window end
+    event_end: str | None = None
+    event_context: str | None = None
 
     @classmethod
     def from_config(cls, cfg: dict) -> "TrialSettings":
@@ -59,7 +64,11 @@ class TrialSettings:
             mos_peak_definitions=tuple(sta.get("mos_peak_definitions", cls.mos_peak_definitions)),
             step_threshold_m=sta.get("step_threshold_m", cls.step_threshold_m),
             contact_height_m=sta.get("contact_height_m", cls.contact_height_m),
-            contact_speed_m_s=sta.get("contact_speed_m_s", cls.contact_speed_m_s))
+            contact_speed_m_s=sta.get("contact_speed_m_s", cls.contact_speed_m_s),
+            velocity_frame=sta.get("velocity_frame", cls.velocity_frame),
+            event_onset=sta.get("events", {}).get("onset"),
+            event_end=sta.get("events", {}).get("end"),
+            event_context=sta.get("events", {}).get("context"))
 
     def columns(self) -> dict:
         d = asdict(self)
@@ -84,6 +93,7 @@ class Kinematics:
     platform_qc: dict = field(default_factory=dict)  # see platform_qc()
     contact: dict[str, np.ndarray] = field(default_factory=dict)  # side -> (n,) bool
     floor_z_m: np.ndarray | None = None  # (n,) the floor contact heights are measured from
+    floor_source: str = ""  # platform markers | static trial '<trial>' | quiet frames of the trial
 
 
 def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, pd.DataFrame, int, int]:
@@ -103,10 +113,13 @@ def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, p
 
 def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
                calibration: dict | None = None,
-               contact: dict[str, np.ndarray] | None = None) -> Kinematics:
+               contact: dict[str, np.ndarray] | None = None,
+               static_floor: tuple[float, str] | None = None) -> Kinematics:
     """Filtered kinematics of one trial, with each foot's contact flags: from the markers
     (``pipeline.support.trial_contact``), or ``contact`` (side -> (n,) bool, e.g. from force
-    plates) where given."""
+    plates) where given. ``static_floor`` (height m, static trial's name): the floor of a trial
+    without platform markers, measured in the participant's static trial; never an assumed
+    z = 0."""
     data = data.subset(markerset.referenced_markers())
     smooth, gaps, n_filled, n_dropped = preprocess(data, settings)
     resolver = LandmarkResolver(markerset, smooth, calibration)
@@ -120,10 +133,14 @@ def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
                            f"({', '.join(labels)}) is in the file")
         feet[side] = np.stack([smooth.marker(m) for m in seen], axis=1)
     lateral = {side: m for side, m in markerset.lateral_boundary.items() if smooth.has(m)}
-    flags, floor = trial_contact(feet, platform, platform_v, n_markers > 0, smooth.rate_hz,
-                                 settings.contact_height_m, settings.contact_speed_m_s, contact)
+    has_platform = n_markers > 0
+    flags, floor = trial_contact(feet, platform, platform_v, has_platform, smooth.rate_hz,
+                                 settings.contact_height_m, settings.contact_speed_m_s, contact,
+                                 static_floor[0] if static_floor else None)
+    source = ("platform markers" if has_platform else f"static trial '{static_floor[1]}'"
+              if static_floor else "quiet frames of the trial")
     return Kinematics(smooth, resolver, platform, platform_v, feet, gaps, n_filled, n_dropped, lateral,
-                      platform_qc(platform, n_seen, n_markers), flags, floor)
+                      platform_qc(platform, n_seen, n_markers), flags, floor, source)
 
 
 def platform_qc(position_m: np.ndarray, n_seen: np.ndarray, n_markers: int) -> dict[str, int]:
@@ -174,16 +191,19 @@ def platform_trajectory(data: MarkerData, labels: list[str], settings: TrialSett
 
 
 def trochanteric_height(kin: Kinematics, markerset: MarkerSet) -> float:
-    """Mean height (m) of the greater trochanters above the platform (or the lab floor)."""
+    """Mean height (m) of the greater trochanters above the floor of the trial's contact
+    (``kin.floor_z_m``: the platform markers, else the feet in the static trial or in the
+    trial's quiet frames; never an assumed z = 0)."""
     z = np.nanmean([kin.resolver(m)[:, 2] for m in markerset.trochanters])
-    floor = np.nanmean(kin.platform_m[:, 2]) if markerset.platform else 0.0
+    floor = (np.nanmean(kin.floor_z_m) if kin.floor_z_m is not None else
+             np.nanmean(kin.platform_m[:, 2]) if markerset.platform else 0.0)
     return float(z - floor)
 
 
 def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
                  troch_height_m: float) -> dict[str, dict[str, np.ndarray]]:
-    """CoM, velocity relative to the platform, xCoM, MoS (AP and ML) and MoS_hull of every
-    variant. The BoS of a frame — its per-axis extremes and its convex hull — is made of the
+    """CoM, velocity (relative to the platform, or in the lab: ``settings.velocity_frame``),
+    xCoM, MoS (AP and ML) and MoS_hull of every variant. The BoS of a frame — its per-axis extremes and its convex hull — is made of the
     markers of the feet in contact (``kin.contact``) only."""
     rate = kin.data.rate_hz
     seg = segment_coms(model, kin.resolver)
@@ -195,7 +215,9 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
     out = {}
     for variant in model.variants:
         com = whole_body_com(model.mass_fractions(variant), seg)
-        vel = central_difference(com, rate) - kin.platform_velocity_m_s
+        vel = central_difference(com, rate)
+        if settings.velocity_frame == "platform":  # else lab: a fixed or untracked support
+            vel = vel - kin.platform_velocity_m_s
         series = {"com": com, "vel": vel}
         for ax, name in st.AXIS_NAMES.items():
             xcom = st.extrapolated_com(com[:, ax], vel[:, ax], omega[ax])
@@ -240,92 +262,27 @@ def stepping(feet: dict[str, float], step_threshold_m: float, source, end_frame:
             if np.isfinite(largest).any() else np.nan}
 
 
-def _missing_note(values: np.ndarray, first_frame: int) -> str:
-    """`` (it is missing in N frames, a–b)`` for a series with NaN samples, else empty."""
-    missing = np.flatnonzero(np.isnan(values))
-    return (f" (it is missing in {missing.size} frames, {first_frame + missing[0]}–"
-            f"{first_frame + missing[-1]})" if missing.size else "")
-
-
-def no_onset_message(kin: Kinematics, settings: TrialSettings, axis: int) -> str:
-    """Why no onset was found, in terms a user can check: no platform marker in the file, or how
-    fast the platform moved in how long a trial, against the threshold and the filter."""
-    src, n, rate = kin.data.source, kin.data.n_frames, kin.data.rate_hz
-    if not kin.platform_qc.get("platform_markers_used", 1):
-        return (f"{src}: no perturbation onset — the file has none of the marker set's platform "
-                "markers, so the platform's motion is unknown; give the onset in the trial sheet "
-                "(onset_frame, a C3D frame number)")
-    speed = np.abs(kin.platform_velocity_m_s[:, axis])
-    top = f"{np.nanmax(speed):.3g} m/s" if np.isfinite(speed).any() else "unknown (no samples)"
-    return (f"{src}: no perturbation onset — along {st.AXIS_NAMES[axis]} the platform speed peaks "
-            f"at {top} and never stays over the threshold {settings.onset_threshold_m_s:g} m/s, "
-            f"in the trial's {n} frames ({n / rate:.2f} s; low-pass cut-off "
-            f"{settings.cutoff_hz:g} Hz)" + _missing_note(kin.platform_velocity_m_s[:, axis],
-                                                        kin.data.first_frame))
-
-
-def find_onset(kin: Kinematics, settings: TrialSettings, axis: int) -> int | None:
-    """Onset sample index from the platform velocity along ``axis`` (None if the platform never
-    moves), with the configured threshold, fit band and peak window; an onset that a gap in the
-    platform hides is an error naming the file and the frames."""
-    rate, first = kin.data.rate_hz, kin.data.first_frame
-    try:
-        return ev.detect_onset(kin.platform_velocity_m_s[:, axis], settings.onset_threshold_m_s,
-                               settings.onset_fit_fractions,
-                               peak_window_samples=int(round(settings.onset_peak_window_s * rate)))
-    except ev.OnsetGapError as exc:
-        a, b = exc.gap
-        raise ValueError(f"{kin.data.source}: the platform speed is missing in frames "
-                         f"{first + a}–{first + b - 1} (no platform marker seen, or too short a "
-                         f"run to filter), in or just before its rise over "
-                         f"{settings.onset_threshold_m_s} m/s, and too little of the rise is "
-                         "left to fit: the perturbation onset cannot be told") from None
-
-
-def _sheet_index(kin: Kinematics, frame, what: str) -> int | None:
-    """Sample index of a C3D frame number given in the trial sheet (None if not given)."""
-    if frame is None or not np.isfinite(frame):
-        return None
-    first, n = kin.data.first_frame, kin.data.n_frames
-    i = int(frame) - first
-    if not 0 <= i < n:
-        raise ValueError(f"{kin.data.source}: {what} {int(frame)} of the trial sheet is outside "
-                         f"the file's frames {first}–{first + n - 1}")
-    return i
-
-
 def perturbation_outcomes(kin: Kinematics, series: dict, settings: TrialSettings,
                           direction: str, reference: str, onset_frame: float | None = None,
                           end_frame: float | None = None) -> tuple[list[dict], dict]:
     """MoS_peak under each definition and the error metrics against the reference model.
 
-    ``onset_frame``, ``end_frame``: C3D frame numbers from the trial sheet (NaN or None: the
-    onset is detected from the platform, the window lasts ``settings.window_s``, clipped to
-    the trial). Returns one row per model × definition and the trial's event record (onset,
-    window and where each came from, feet).
+    ``onset_frame``, ``end_frame``: C3D frame numbers from the trial sheet (NaN or None: from
+    the file's events if ``stability.events`` names them, else the onset is detected from the
+    platform and the window lasts ``settings.window_s``, clipped to the trial;
+    :func:`analysis_window`). Returns one row per model × definition and the trial's event
+    record (onset, window and where each came from, velocity frame, feet).
     """
     axis, sign = st.DIRECTION_AXIS[direction]
     name = st.AXIS_NAMES[axis]
     rate, first = kin.data.rate_hz, kin.data.first_frame
-    onset = _sheet_index(kin, onset_frame, "onset_frame")
-    from_sheet = onset is not None
-    if onset is None:
-        onset = find_onset(kin, settings, axis)
-    if onset is None:
-        raise ValueError(no_onset_message(kin, settings, axis))
-    full = int(round(settings.window_s * rate)) + 1
-    end = _sheet_index(kin, end_frame, "end_frame")
-    if end is not None and end <= onset:
-        raise ValueError(f"{kin.data.source}: end_frame {int(end_frame)} of the trial sheet is not "
-                         f"after the onset (frame {first + onset})")
-    stop = end + 1 if end is not None else min(onset + full, kin.data.n_frames)
+    onset, stop, events = analysis_window(kin, settings, axis, onset_frame, end_frame)
     window = slice(onset, stop)
-    events = {"onset_frame": first + onset, "window_end_frame": first + stop - 1,
-              "window_complete": end is not None or stop - onset == full,
-              "onset_source": "trial sheet" if from_sheet else "platform",
-              "window_end_source": "trial sheet" if end is not None else "stability.window_s",
-              "axis": name, **foot_displacement(kin, onset, stop)}
-    peak_v = ev.peak_velocity_index(kin.platform_velocity_m_s[:, axis], window)
+    events.update(axis=name, velocity_frame=settings.velocity_frame,
+                  **foot_displacement(kin, onset, stop))
+    # without platform markers the platform's motion, hence its peak velocity, is unknown
+    tracked = kin.platform_qc.get("platform_markers_used", 1) > 0
+    peak_v = ev.peak_velocity_index(kin.platform_velocity_m_s[:, axis], window) if tracked else None
     if peak_v is not None and kin.platform_velocity_m_s[peak_v, axis] * sign < 0:
         raise ValueError(f"{kin.data.source}: the trial sheet says '{direction}' but the platform "
                          f"moved the other way (peak velocity "

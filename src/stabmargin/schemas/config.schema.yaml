@@ -127,6 +127,19 @@ properties:
       step_threshold_m: {description: A foot that ends the window this far (m) from where it started relative to the platform marks a step., type: number, exclusiveMinimum: 0, default: 0.05}
       contact_height_m: {description: "A foot is in contact (its markers make the base of support) while its lowest BoS marker is less than this high (m) above the floor and slower than contact_speed_m_s relative to the platform. The floor is the platform markers' height (their mean, per frame) where the marker set has platform markers, else the median over the trial's quiet frames (every foot marker slower than contact_speed_m_s) of the lowest foot-marker height. 0.03 m: a standing foot's lowest marker (toe or 5th metatarsal head on the shoe) sits 0.5-1.5 cm above platform-marker height, and 3 cm leaves that margin while a lifted or stepping foot clears it within a few frames; a low swing (toe clearance in gait) is caught by the speed.", type: number, exclusiveMinimum: 0, default: 0.03}
       contact_speed_m_s: {description: "Speed (m/s) of the lowest BoS marker relative to the platform below which a foot can be in contact (see contact_height_m). 0.2 m/s: a foot on the moving platform moves with it, its relative speed only the filtered noise and the lag between foot and platform markers (below 0.1 m/s in the simulated cohort's perturbations), while a lifting or stepping foot moves at 0.5-2 m/s; the threshold also ends contact at a lift-off before the foot has risen.", type: number, exclusiveMinimum: 0, default: 0.2}
+      events:
+        description: "Perturbation onset and end of the analysis window from the C3D files' EVENT group (labels, contexts, times; time 0 = frame 1, so an event's frame is round(time × rate) + 1): onset names the event label of the perturbation onset, end the label that ends the window (the first such event after the onset), context optionally the EVENT:CONTEXTS entry both must carry (labels and contexts compared without regard to case). Precedence per trial: the trial sheet's onset_frame/end_frame, then these events, then the detection from the platform markers and the window of window_s clipped to the trial; QC onset_source/window_end_source say which (trial sheet, c3d_event, platform, stability.window_s). A perturbation trial that lacks a named event is an error naming the file and the events it holds (asked for explicitly, an event is never silently replaced by the detection). null: events are not used."
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          onset: {description: "EVENT:LABELS entry of the perturbation onset (e.g. \"Platform Onset\"); null = onset from the sheet or the platform.", type: ["string", "null"], default: null}
+          end: {description: "EVENT:LABELS entry that ends the analysis window (e.g. \"Platform Offset\"); null = the window lasts window_s from the onset, clipped to the trial.", type: ["string", "null"], default: null}
+          context: {description: "EVENT:CONTEXTS entry the onset and end events must carry (e.g. \"General\"); null = any context.", type: ["string", "null"], default: null}
+      velocity_frame:
+        description: "Frame of the CoM velocity in the xCoM (Hof: xCoM = CoM + v / ω0): platform (velocity relative to the platform, from its markers; the thesis, for a moving support) or lab (velocity in the lab frame: a fixed floor, or a platform whose motion is not tracked). A marker set without platform markers needs lab (an error otherwise: the platform velocity is unknown, and taking it as zero would silently mean lab)."
+        enum: [platform, lab]
+        default: platform
   statistics:
     description: Study 1 statistics.
     type: object
