@@ -166,3 +166,20 @@ def test_event_frames_of_a_real_vicon_file_match_its_kinematics(root):
         else:
             z = d.marker(f"{side}TOE")[:, 2]
             assert np.gradient(z)[i] * d.rate_hz > 0.3, e
+
+
+def test_methods_text_states_the_events_and_the_velocity_frame(root):
+    from stabmargin.config import validate_config
+    from stabmargin.kinematics.segments import SegmentModel
+    from stabmargin.report.build import methods_text
+
+    model = SegmentModel.from_yaml(root / "config/segment_models/winter_variants.yaml")
+    cfg = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()))
+    before = " ".join(methods_text(cfg, model))
+    cfg["stability"].update(events={"onset": ONSET, "end": END, "context": None},
+                            velocity_frame="lab")
+    after = " ".join(methods_text(cfg, model))
+    assert "relative to the platform velocity" in before and "EVENT group" not in before
+    assert "in the lab frame (stability.velocity_frame: lab" in after
+    assert "set the onset at the event 'Platform Onset' and the window's end at the first " \
+           "event 'Platform Offset' after the onset" in after

@@ -116,6 +116,19 @@ def _force_plate_methods(fp: dict) -> str:
             f"below {fp['cop_threshold_n']:g} N of vertical force.")
 
 
+def _event_methods(events: dict) -> str:
+    """How the onset and the window's end were chosen (issue 18): sheet, C3D events, detection."""
+    named = [f"the onset at the event '{events['onset']}'" if events.get("onset") else "",
+             f"the window's end at the first event '{events['end']}' after the onset"
+             if events.get("end") else ""]
+    named = " and ".join(n for n in named if n)
+    context = f" (context '{events['context']}')" if events.get("context") and named else ""
+    return ("A trial sheet's onset_frame and end_frame (C3D frame numbers) took precedence over "
+            + (f"the C3D files' EVENT group, which set {named}{context} (time 0 = frame 1; a "
+               "trial lacking the event was an error), and over " if named else "")
+            + "the detection (QC onset_source, window_end_source).")
+
+
 def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> list[str]:
     """Methods paragraphs generated from the configuration actually used."""
     pre, sta = cfg["preprocessing"], cfg["stability"]
@@ -134,16 +147,23 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         "remaining gaps were filtered per contiguous segment.",
         f"The whole-body centre of mass was computed under {len(model.variants)} segment models "
         f"({variants}) of the {model.name} model, mass fractions renormalised to sum to one. "
-        "CoM velocity was taken by three-point central difference relative to the platform velocity.",
+        "CoM velocity was taken by three-point central difference "
+        + ("relative to the platform velocity."
+           if sta.get("velocity_frame", "platform") == "platform" else
+           "in the lab frame (stability.velocity_frame: lab; the platform's motion was not "
+           "tracked, or the support was the fixed floor)."),
         f"The extrapolated CoM used ω0 = √(g/ℓ), g = {sta['gravity_m_s2']:g} m/s², with "
         f"ℓ = {sta['leg_factor_ap']:g} × trochanteric height (anteroposterior) and "
         f"{sta['leg_factor_ml']:g} × trochanteric height (mediolateral). "
         f"Foot contact: a foot was in contact in a frame when its lowest base-of-support marker "
         f"was less than {sta['contact_height_m']:g} m above the floor and moved slower than "
         f"{sta['contact_speed_m_s']:g} m/s relative to the platform; the floor was the platform "
-        "markers' height (their mean, per frame) where the marker set had platform markers, else "
-        "the median over the trial's quiet frames (every foot marker below the speed threshold) of "
-        "the lowest foot-marker height; a frame whose height or speed was unknown kept a foot "
+        "markers' height (their mean, per frame) where the trial had platform markers, else "
+        "the median over the quiet frames (every foot marker below the speed threshold) of the "
+        "lowest foot-marker height in the participant's static trial, or in the trial itself "
+        "without a static trial (never an assumed z = 0; the QC table's floor_source says "
+        "which); the trochanteric height, where measured, was taken above the same floor; a "
+        "frame whose height or speed was unknown kept a foot "
         "whose markers were seen. The base of support of each frame was made of the markers of "
         "the feet in contact only (a foot in the air during a step or a lift-off was not "
         "support): along the analysed axis it was bounded by their extremes, "
@@ -165,7 +185,8 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         f"peak, the largest speed within {sta['onset_peak_window_s']:g} s of that threshold crossing "
         f"(constant-acceleration rise; missing samples were skipped, never read as rest, and an onset "
         f"they hid was an error); the analysis window was "
-        f"{sta['window_s']:g} s from onset. MoS_peak definitions reported: "
+        f"{sta['window_s']:g} s from onset, clipped to the trial (flagged window_complete). "
+        + _event_methods(sta.get("events") or {}) + " MoS_peak definitions reported: "
         f"{', '.join(sta['mos_peak_definitions'])}; statistics used "
         f"{cfg['statistics']['mos_peak_definition']}.",
         f"Statistics: per direction, one-way repeated-measures ANOVA (factor model), Mauchly's test "
