@@ -11,6 +11,12 @@ from stabmargin.study2 import analysis as lateral
 from stabmargin.study2.figures import fsr_figure, phase_figure, start_state_figure
 from stabmargin.fsr.rules import START_STATES
 
+#: why a part of Study 2 has no rows (issue 18: a study without quiet trials or platform markers)
+NO_QUIET = ("not available: the study has no quiet-stance trial (the quiet-stance ξ, its "
+            "Table 6.3 rows and its ANOVA need one)")
+NO_PLATFORM = ("not available: the platform's motion is not tracked (no platform markers), so "
+               "P1 and P2, instants of the platform velocity, cannot be found")
+
 
 def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
                    cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -31,7 +37,14 @@ def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
             ts = ts_all[ts_all["trial"] == t.trial]
             for rule, fsr in fsr_by_rule.items():
                 ids_rule = {"start_state": rule, **ids}
-                if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
+                large_left = (t.condition == "perturbation" and t.magnitude == "large"
+                              and t.direction == "left")
+                if large_left and not getattr(t, "platform_markers_used", 1):
+                    # P1/P2 are instants of the platform's motion, unknown without its markers
+                    if rule == next(iter(fsr_by_rule)):
+                        decisions.append({**ids, "strategy": None, "note": NO_PLATFORM})
+                    continue
+                if large_left:
                     r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
                                                   float(t.cfg_window_s), threshold, ids_rule,
                                                   cfg["lateral"]["strategy_baseline_s"])
@@ -152,6 +165,14 @@ def cmd_lateral(args) -> None:
     mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     analyses = event_anovas(mos, cfg)
     table = lateral.summary_table(mos)
+    has_quiet = bool((mos["event"] == "quiet").any())
+    if not has_quiet:  # said in the tables the report shows, not left to an absent row
+        analyses["anova"] = pd.concat([analyses["anova"], pd.DataFrame(
+            [{"event": "quiet", "effect": "not computed", "note": NO_QUIET}])], ignore_index=True)
+        table = pd.concat([table, pd.DataFrame(
+            [{"event": "quiet", "strategy": "quiet", "fsr_model": m, "n": 0,
+              "mean_sd_cm": "n/a (no quiet-stance trial)"} for m in lateral.EVENT_MODELS["quiet"]]
+        )], ignore_index=True)
     sensitivity = start_state_table(mos_all)
     out.mkdir(parents=True, exist_ok=True)
     for name, df in {"mos": mos, "strategy_qc": decisions, **analyses, "table_6_3": table,
@@ -169,9 +190,11 @@ def cmd_lateral(args) -> None:
     write_json_atomic({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
                        "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr),
                        "fsr_start_state": rule, "start_states_computed": rules,
-                       "lmm": cfg["lateral"]["lmm"]},
+                       "lmm": cfg["lateral"]["lmm"],
+                       "quiet_stance": "available" if has_quiet else NO_QUIET},
                       out / "lateral_meta.json")
-    print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
+    strategies = decisions["strategy"].value_counts().to_dict() if len(decisions) else {}
+    print(f"lateral: {len(mos)} rows, strategies {strategies} -> {out}")
 
 
 def add_parser(sub) -> None:

@@ -1,0 +1,61 @@
+"""Study 2 on a study without quiet-stance trials (issue 18): the lateral stage runs, and what
+needs a quiet trial (its ξ rows of Table 6.3, its ANOVA) says it is not available and why."""
+import json
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from stabmargin.cli import main
+from stabmargin.fsr.hof import hof_boundary
+from stabmargin.io.sheets import participant_sheets
+from stabmargin.pipeline.participant import process_participant, write_tables
+from stabmargin.study2.run import NO_QUIET
+
+
+def _fsr(tmp_path, l_b=0.3):
+    """A continuous FSR and its points: Hof's boundary, S/Pmid/Ppeak 20-40 % beyond it."""
+    c = np.linspace(0, 1, 101)
+    hof = hof_boundary(c, l_b)
+    wide = pd.DataFrame({"start_state": "free", "cbar": c, "l_B_m": l_b, "Hof": hof,
+                         "S": 1.2 * hof, "Pmid": 1.3 * hof, "Ppeak": 1.4 * hof})
+    wide.to_csv(tmp_path / "fsr_continuous.csv", index=False)
+    points = pd.concat([pd.DataFrame({"condition": cond, "bound": "upper", "cbar": c[::25],
+                                      "boundary_m": k * hof[::25], "hof_boundary_m": hof[::25],
+                                      "success": True, "l_B_m": l_b, "start_state": "free"})
+                        for cond, k in (("S", 1.2), ("Pmid", 1.3), ("Ppeak", 1.4))])
+    points.to_csv(tmp_path / "fsr_points.csv", index=False)
+    return tmp_path / "fsr_continuous.csv"
+
+
+def test_lateral_runs_without_quiet_trials_and_says_what_is_missing(small_cohort, tmp_path):
+    cfg = dict(small_cohort["config"])
+    sheet = pd.read_csv(small_cohort["dir"] / "trials.tsv", sep="\t", dtype=str,
+                        keep_default_na=False)
+    sheet = sheet[sheet["condition"] != "quiet"]
+    sheet.to_csv(tmp_path / "trials.tsv", sep="\t", index=False)
+    cfg["dataset"] = dict(cfg["dataset"], trials=str(tmp_path / "trials.tsv"))
+    person, trials = participant_sheets(cfg["dataset"], "P01")
+    tables = process_participant(cfg, person, trials)
+    results = tmp_path / "results"
+    out = results / "study1" / "participants" / "P01"
+    out.mkdir(parents=True)
+    write_tables(tables, {k: out / f"{k}.parquet" for k in ("timeseries", "qc")})
+    tables["qc"].to_parquet(results / "study1" / "qc.parquet")
+    cfg["results_dir"] = str(results)
+    (tmp_path / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+
+    assert main(["lateral", "--config", str(tmp_path / "cfg.yaml"),
+                 "--fsr", str(_fsr(tmp_path))]) == 0
+    lateral = results / "lateral"
+    mos = pd.read_csv(lateral / "mos.csv")
+    assert set(mos["event"]) == {"P1", "P2"} and set(mos["trial"]) == {"left_large_1"}
+    assert np.isfinite(mos["mos_cm"]).all()
+    anova = pd.read_csv(lateral / "anova.csv")
+    quiet = anova[anova["event"] == "quiet"]
+    assert len(quiet) == 1 and quiet["note"].iloc[0] == NO_QUIET
+    table = pd.read_csv(lateral / "table_6_3.csv")
+    rows = table[table["event"] == "quiet"]
+    assert set(rows["fsr_model"]) == {"Hof", "S"}
+    assert (rows["mean_sd_cm"] == "n/a (no quiet-stance trial)").all()
+    assert json.loads((lateral / "lateral_meta.json").read_text())["quiet_stance"] == NO_QUIET
