@@ -93,3 +93,22 @@ def test_in_quiet_stance_on_a_still_platform_lab_and_platform_frames_agree(runs)
         o = run["outcomes"]
         return o[o["trial"] == "quiet"].set_index("model")["mos_ml_mean_m"]
     np.testing.assert_allclose(quiet(runs["lab"]), quiet(runs["tracked"]), atol=1e-3)
+
+
+def test_stepping_without_platform_markers_is_judged_foot_against_foot(runs, small_cohort):
+    """The feet ride the platform 7-26 cm: measured in the lab every trial would be a step.
+    Foot against foot, each foot's displacement is the platform-relative one (to 2 mm) and the
+    stepping decision the same — the simulation's truth for the small perturbations (the large
+    one's counterbalance puts the lifted foot down 11 cm away, a step to the pipeline's rule)."""
+    truth = pd.read_csv(small_cohort["dir"] / "truth" / "trials_truth.tsv", sep="\t")
+    truth = truth.set_index("trial")["stepped"].astype(bool)
+    qc = {name: runs[name]["qc"].set_index("trial") for name in ("lab", "tracked")}
+    pert = {name: q[q["condition"] == "perturbation"] for name, q in qc.items()}
+    assert (pert["lab"]["step_reference"] == "other foot").all()
+    assert (pert["tracked"]["step_reference"] == "platform").all()
+    assert pert["lab"]["stepped"].to_dict() == pert["tracked"]["stepped"].to_dict()
+    np.testing.assert_allclose(pert["lab"]["max_foot_displacement_m"],
+                               pert["tracked"]["max_foot_displacement_m"], atol=0.002)
+    small = pert["lab"][pert["lab"]["magnitude"] == "small"]
+    assert len(small) == 4
+    assert small["stepped"].astype(bool).to_dict() == truth[small.index].to_dict()

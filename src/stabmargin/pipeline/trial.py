@@ -233,14 +233,24 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
     return out
 
 
-def foot_displacement(kin: Kinematics, start: int, stop: int) -> dict[str, float]:
+def foot_displacement(kin: Kinematics, start: int, stop: int) -> dict:
     """Largest horizontal displacement (m) of each foot relative to the platform, from the frame
-    before ``start`` to any frame up to ``stop`` and to ``stop`` itself (where the foot landed)."""
-    out = {}
-    for side, markers in kin.feet_m.items():
-        centroid = np.nanmean(markers, axis=1)[:, :2] - kin.platform_m[:, :2]
-        ref = centroid[max(start - 1, 0)]
-        dist = np.linalg.norm(centroid[start:stop] - ref, axis=1)
+    before ``start`` to any frame up to ``stop`` and to ``stop`` itself (where the foot landed).
+
+    Without platform markers the platform's travel is unknown, and a foot riding it would look
+    like a step: each foot is then measured relative to the other foot (the mean of the other
+    feet's marker centroids), so only a change of the feet's placement counts;
+    ``step_reference`` says which (``platform`` or ``other foot``).
+    """
+    tracked = kin.platform_qc.get("platform_markers_used", 1) > 0
+    centroids = {side: np.nanmean(m, axis=1)[:, :2] for side, m in kin.feet_m.items()}
+    out: dict = {"step_reference": "platform" if tracked else "other foot"}
+    for side, centroid in centroids.items():
+        others = [c for s, c in centroids.items() if s != side]
+        origin = (kin.platform_m[:, :2] if tracked or not others else np.mean(others, axis=0))
+        rel = centroid - origin
+        ref = rel[max(start - 1, 0)]
+        dist = np.linalg.norm(rel[start:stop] - ref, axis=1)
         out[f"max_{side}_foot_displacement_m"] = float(np.nanmax(dist)) if dist.size else np.nan
         out[f"final_{side}_foot_displacement_m"] = float(dist[-1]) if dist.size else np.nan
     return out
