@@ -112,3 +112,17 @@ def test_stepping_without_platform_markers_is_judged_foot_against_foot(runs, sma
     small = pert["lab"][pert["lab"]["magnitude"] == "small"]
     assert len(small) == 4
     assert small["stepped"].astype(bool).to_dict() == truth[small.index].to_dict()
+
+
+def test_feet_riding_an_untracked_platform_stay_in_contact(runs):
+    """Old code: the feet's lab speed (the platform's, up to 0.87 m/s) was read as their speed
+    relative to the platform, so a foot standing on it lost contact and the BoS emptied."""
+    qc = {name: runs[name]["qc"].set_index("trial") for name in ("lab", "tracked")}
+    assert (qc["lab"]["contact_rule"] == "height only (platform untracked)").all()
+    assert (qc["tracked"]["contact_rule"] == "height and speed").all()
+    small = qc["lab"]["magnitude"] == "small"
+    assert (qc["lab"].loc[small, "frames_without_contact"] == 0).all()
+    assert (qc["tracked"].loc[small, "frames_without_contact"] == 0).all()
+    out = runs["lab"]["outcomes"]
+    peaks = out[(out["condition"] == "perturbation") & (out["mos_peak_definition"] == "xcom_extreme")]
+    assert peaks["mos_peak_m"].notna().all() and (peaks["window_gap_frames"] == 0).all()

@@ -204,6 +204,8 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
         "never_seen_markers": ",".join(m for m, j in zip(kin.data.labels, range(len(kin.data.labels)))
                                        if np.isnan(kin.data.points_m[:, j]).all()),
         **kin.platform_qc, "floor_source": kin.floor_source,
+        "contact_rule": ("height and speed" if kin.platform_qc["platform_markers_used"] else
+                         "height only (platform untracked)"),
         "velocity_frame": setup.settings.velocity_frame,
         **contact_qc(kin.contact),
         "omega0_ap_rad_s": series["_omega"]["ap"], "omega0_ml_rad_s": series["_omega"]["ml"],

@@ -26,7 +26,8 @@ def trial_contact(feet_m: dict[str, np.ndarray], platform_m: np.ndarray,
     if given, is the floor height of a trial without platform markers (measured in the
     participant's static trial, :func:`static_floor`); the platform markers, where there are
     any, always decide. Without either, the floor is measured in the trial's own quiet frames
-    (``stability.contact.floor_height``).
+    (``stability.contact.floor_height``). Without platform markers contact is judged by the
+    height alone: the feet's speed relative to the platform is unknown.
     """
     n = len(platform_m)
     speed = {side: np.linalg.norm(central_difference(f.reshape(n, -1), rate_hz).reshape(f.shape)
@@ -46,8 +47,11 @@ def trial_contact(feet_m: dict[str, np.ndarray], platform_m: np.ndarray,
                                  f"shape {mask.shape}")
             out[side] = mask
         return out, floor
-    return {side: ct.foot_contact(f, speed[side], floor, height_threshold_m,
-                                  speed_threshold_m_s) for side, f in feet_m.items()}, floor
+    # without platform markers a foot riding the platform moves at the platform's (unknown)
+    # speed: only the height can tell contact, the speed criterion is left out
+    contact_speed = speed_threshold_m_s if has_platform else np.inf
+    return {side: ct.foot_contact(f, speed[side], floor, height_threshold_m, contact_speed)
+            for side, f in feet_m.items()}, floor
 
 
 def hull_window(mos_hull_m: np.ndarray, window: slice, first_frame: int, rate_hz: float) -> dict:

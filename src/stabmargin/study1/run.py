@@ -42,7 +42,9 @@ def example_trace(results: Path, outcomes: pd.DataFrame, definition: str) -> dic
     window_s = float(rows["cfg_window_s"].iloc[0])
     return {"series": ts.rename(columns={f"mos_{axis}_m": "mos_m"})[["frame", "time_s", "model", "mos_m"]],
             "window_s": (onset, onset + window_s),
-            "peak_time_s": {r.model: (r.mos_peak_frame - first) / rate for r in rows.itertuples()}}
+            # a model without MoS_peak (a gap in its window) has no instant to mark
+            "peak_time_s": {r.model: (r.mos_peak_frame - first) / rate for r in rows.itertuples()
+                            if pd.notna(r.mos_peak_frame)}}
 
 
 def cmd_statistics(args) -> None:
