@@ -339,3 +339,16 @@ def test_with_fewer_cases_than_levels_mauchly_is_not_made_and_auto_corrects():
         "sphericity_corrected"] is False
     with pytest.raises(ValueError, match="ANOVA of y: 2 complete case"):
         rm_anova_oneway(data[data["participant"] != "P0"], "y", "model", "participant")
+
+
+def test_complete_cases_drops_a_subject_whose_every_value_is_missing():
+    """A participant whose reference model had a gap in every trial of a direction has NaN
+    errors for every model. Old code: pivot_table left that participant out of its table, so it
+    was not dropped and its NaN rows reached the ANOVA (ZeroDivisionError in pingouin)."""
+    from stabmargin.stats import complete_cases
+
+    data = pd.DataFrame({"participant": ["a"] * 3 + ["b"] * 3 + ["c"] * 3,
+                         "model": ["x", "y", "z"] * 3,
+                         "rms_m": [1.0, 2.0, 3.0, 1.5, 2.5, 3.5, np.nan, np.nan, np.nan]})
+    kept, dropped = complete_cases(data, "rms_m", "model", "participant")
+    assert dropped == ["c"] and set(kept["participant"]) == {"a", "b"}

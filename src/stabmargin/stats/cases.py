@@ -18,7 +18,8 @@ def complete_cases(data: pd.DataFrame, dv: str, within: str, subject: str,
     levels = list(levels) if levels is not None else list(pd.unique(data[within]))
     sub = data[data[within].isin(levels)]
     wide = sub.pivot_table(index=subject, columns=within, values=dv, aggfunc="mean")
-    wide = wide.reindex(columns=levels)
+    # pivot_table drops a subject whose every value is NaN: it must be dropped here, not kept
+    wide = wide.reindex(index=pd.unique(sub[subject]), columns=levels)
     ok = np.isfinite(wide.to_numpy(dtype=float)).all(axis=1)
     dropped = [s for s, keep in zip(wide.index, ok) if not keep]
     return sub[~sub[subject].isin(dropped)], dropped
