@@ -32,7 +32,7 @@ def pytest_configure(config):
 # out in collection order; the longest ones go first so both workers finish together.
 SHARED_RUNS = ("reduced_run", "pig_run")
 LONGEST_FIRST = ("reduced_run", "tests/workflow/test_rerun.py", "tests/workflow/test_slurm.py",
-                 "pig_run")
+                 "pig_run", "tests/workflow/test_vendor_export.py")  # its own run, ~1 min
 
 
 @pytest.hookimpl(tryfirst=True)  # before xdist reads the marks

@@ -84,7 +84,9 @@ def test_the_vendor_export_runs_to_a_report_with_outcomes_and_qc(vendor_run):
                      & (outcomes["mos_peak_definition"] == "xcom_extreme")]
     got = set(zip(peaks["participant"], peaks["trial"]))
     assert got == set(zip(perturbations["participant"], perturbations["trial"]))
-    assert peaks["mos_peak_m"].notna().all()
+    # NaN only where the simulated marker gaps left a model's MoS missing in the window
+    assert (peaks["mos_peak_m"].notna() | (peaks["window_gap_frames"] > 0)).all()
+    assert peaks["mos_peak_m"].notna().mean() > 0.9
     pert_qc = qc[qc["condition"] == "perturbation"].set_index(["participant", "trial"])
     sources = pert_qc["onset_source"].groupby(level="participant").agg(set).to_dict()
     assert sources == {"P01": {"c3d_event"}, "P02": {"trial sheet"}, "P03": {"trial sheet"}}
