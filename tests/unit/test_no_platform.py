@@ -118,7 +118,9 @@ def test_feet_riding_an_untracked_platform_stay_in_contact(runs):
     """Old code: the feet's lab speed (the platform's, up to 0.87 m/s) was read as their speed
     relative to the platform, so a foot standing on it lost contact and the BoS emptied."""
     qc = {name: runs[name]["qc"].set_index("trial") for name in ("lab", "tracked")}
-    assert (qc["lab"]["contact_rule"] == "height only (platform untracked)").all()
+    pert = qc["lab"]["condition"] == "perturbation"
+    assert (qc["lab"].loc[pert, "contact_rule"] == "height only (moving platform untracked)").all()
+    assert (qc["lab"].loc[~pert, "contact_rule"] == "height and speed").all()  # a still floor
     assert (qc["tracked"]["contact_rule"] == "height and speed").all()
     small = qc["lab"]["magnitude"] == "small"
     assert (qc["lab"].loc[small, "frames_without_contact"] == 0).all()

@@ -104,7 +104,8 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     for row in sorted(trials.itertuples(), key=lambda r: r.condition != "static"):
         try:
             kins[row.trial] = kin = kinematics(data[row.trial], setup.markerset, setup.settings,
-                                               calibration, static_floor=static_floor)
+                                               calibration, static_floor=static_floor,
+                                               support_moves=row.condition == "perturbation")
         except (KeyError, MarkerSetError) as exc:
             raise TrialInputError(str(exc).strip("'\"")) from None
         if row.condition == "static" and static_floor is None and np.isfinite(kin.floor_z_m).any():
@@ -204,8 +205,7 @@ def _one_trial(setup: Setup, kin, row, troch_m: float, tables: dict) -> None:
         "never_seen_markers": ",".join(m for m, j in zip(kin.data.labels, range(len(kin.data.labels)))
                                        if np.isnan(kin.data.points_m[:, j]).all()),
         **kin.platform_qc, "floor_source": kin.floor_source,
-        "contact_rule": ("height and speed" if kin.platform_qc["platform_markers_used"] else
-                         "height only (platform untracked)"),
+        "contact_rule": kin.contact_rule,
         "velocity_frame": setup.settings.velocity_frame,
         **contact_qc(kin.contact),
         "omega0_ap_rad_s": series["_omega"]["ap"], "omega0_ml_rad_s": series["_omega"]["ml"],

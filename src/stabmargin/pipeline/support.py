@@ -17,7 +17,7 @@ def trial_contact(feet_m: dict[str, np.ndarray], platform_m: np.ndarray,
                   platform_velocity_m_s: np.ndarray, has_platform: bool, rate_hz: float,
                   height_threshold_m: float, speed_threshold_m_s: float,
                   contact: dict[str, np.ndarray] | None = None,
-                  floor_z_m: float | None = None
+                  floor_z_m: float | None = None, support_moves: bool = False
                   ) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """Contact flags per foot (side -> (n,) bool) and the floor height (n,) m of one trial.
 
@@ -26,8 +26,9 @@ def trial_contact(feet_m: dict[str, np.ndarray], platform_m: np.ndarray,
     if given, is the floor height of a trial without platform markers (measured in the
     participant's static trial, :func:`static_floor`); the platform markers, where there are
     any, always decide. Without either, the floor is measured in the trial's own quiet frames
-    (``stability.contact.floor_height``). Without platform markers contact is judged by the
-    height alone: the feet's speed relative to the platform is unknown.
+    (``stability.contact.floor_height``). ``support_moves`` (a perturbation trial) without
+    platform markers: contact is judged by the height alone, the feet's speed relative to the
+    moving platform being unknown; on a still floor (gait, quiet stance) the lab speed is it.
     """
     n = len(platform_m)
     speed = {side: np.linalg.norm(central_difference(f.reshape(n, -1), rate_hz).reshape(f.shape)
@@ -47,9 +48,9 @@ def trial_contact(feet_m: dict[str, np.ndarray], platform_m: np.ndarray,
                                  f"shape {mask.shape}")
             out[side] = mask
         return out, floor
-    # without platform markers a foot riding the platform moves at the platform's (unknown)
-    # speed: only the height can tell contact, the speed criterion is left out
-    contact_speed = speed_threshold_m_s if has_platform else np.inf
+    # without platform markers a foot riding a moving platform moves at the platform's
+    # (unknown) speed: only the height can tell contact, the speed criterion is left out
+    contact_speed = np.inf if support_moves and not has_platform else speed_threshold_m_s
     return {side: ct.foot_contact(f, speed[side], floor, height_threshold_m, contact_speed)
             for side, f in feet_m.items()}, floor
 

@@ -94,6 +94,7 @@ class Kinematics:
     contact: dict[str, np.ndarray] = field(default_factory=dict)  # side -> (n,) bool
     floor_z_m: np.ndarray | None = None  # (n,) the floor contact heights are measured from
     floor_source: str = ""  # platform markers | static trial '<trial>' | quiet frames of the trial
+    contact_rule: str = "height and speed"  # or "height only (moving platform untracked)"
 
 
 def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, pd.DataFrame, int, int]:
@@ -114,12 +115,14 @@ def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, p
 def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
                calibration: dict | None = None,
                contact: dict[str, np.ndarray] | None = None,
-               static_floor: tuple[float, str] | None = None) -> Kinematics:
+               static_floor: tuple[float, str] | None = None,
+               support_moves: bool = False) -> Kinematics:
     """Filtered kinematics of one trial, with each foot's contact flags: from the markers
     (``pipeline.support.trial_contact``), or ``contact`` (side -> (n,) bool, e.g. from force
     plates) where given. ``static_floor`` (height m, static trial's name): the floor of a trial
     without platform markers, measured in the participant's static trial; never an assumed
-    z = 0."""
+    z = 0. ``support_moves``: the support moves (a perturbation trial), so without platform
+    markers contact is judged by the feet's height alone (``pipeline.support``)."""
     data = data.subset(markerset.referenced_markers())
     smooth, gaps, n_filled, n_dropped = preprocess(data, settings)
     resolver = LandmarkResolver(markerset, smooth, calibration)
@@ -136,11 +139,13 @@ def kinematics(data: MarkerData, markerset: MarkerSet, settings: TrialSettings,
     has_platform = n_markers > 0
     flags, floor = trial_contact(feet, platform, platform_v, has_platform, smooth.rate_hz,
                                  settings.contact_height_m, settings.contact_speed_m_s, contact,
-                                 static_floor[0] if static_floor else None)
+                                 static_floor[0] if static_floor else None, support_moves)
     source = ("platform markers" if has_platform else f"static trial '{static_floor[1]}'"
               if static_floor else "quiet frames of the trial")
+    rule = ("height only (moving platform untracked)" if support_moves and not has_platform
+            else "height and speed")
     return Kinematics(smooth, resolver, platform, platform_v, feet, gaps, n_filled, n_dropped, lateral,
-                      platform_qc(platform, n_seen, n_markers), flags, floor, source)
+                      platform_qc(platform, n_seen, n_markers), flags, floor, source, rule)
 
 
 def platform_qc(position_m: np.ndarray, n_seen: np.ndarray, n_markers: int) -> dict[str, int]:
