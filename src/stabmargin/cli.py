@@ -36,10 +36,13 @@ def cmd_validate(args) -> None:
     people, trials = load_sheets(cfg["dataset"]["participants"], cfg["dataset"]["trials"],
                                  cfg["dataset"]["root"])
     markerset = MarkerSet.from_yaml(cfg["markerset"])
-    checked = check_trials(trials[trials["include"]], markerset, LabelRules.from_config(cfg["labels"]))
+    report = check_trials(trials[trials["include"]], markerset,
+                          LabelRules.from_config(cfg["labels"]), cfg["stability"])
+    onsets = ", ".join(f"{n} {where}" for where, n in sorted(report["onsets"].items()))
     print(f"ok: {len(people)} participants, {len(trials)} trials "
-          f"({int(trials['include'].sum())} included); {checked} trial files hold every landmark "
-          f"of marker set '{markerset.name}'")
+          f"({int(trials['include'].sum())} included); {report['checked']} trial files hold every "
+          f"landmark of marker set '{markerset.name}'"
+          + (f"; perturbation onsets from: {onsets}" if onsets else ""))
 
 
 def cmd_inspect(args) -> None:

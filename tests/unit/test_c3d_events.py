@@ -183,3 +183,30 @@ def test_methods_text_states_the_events_and_the_velocity_frame(root):
     assert "in the lab frame (stability.velocity_frame: lab" in after
     assert "set the onset at the event 'Platform Onset' and the window's end at the first " \
            "event 'Platform Offset' after the onset" in after
+
+
+def test_validate_says_where_each_onset_comes_from_and_what_is_missing(study, tmp_path, capsys):
+    """Before any job: every perturbation file without the named event, and a platform frame
+    without platform markers, are listed; with them, the sources are counted."""
+    data, cfg, detected = study
+    names = sorted(detected)
+    _write_events(data, {n: detected[n] for n in names[1:]}, lambda o: [(ONSET, "", o)])
+    first = next(data.rglob(names[0]))
+    vendor_copy(first, first, drop=lambda lab: lab.startswith("PLT"))  # no event, no platform
+    path = tmp_path / "cfg.yaml"
+    path.write_text(yaml.safe_dump(_with_events(cfg, onset=ONSET)))
+    assert main(["validate", "--config", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert "2 problem(s)" in err and names[0] in err, err
+    assert "stability.velocity_frame is 'platform' but the file has no platform marker " \
+           "(PLT1, PLT2, PLT3, PLT4): set stability.velocity_frame: lab" in err
+    assert "no event 'Platform Onset' (stability.events.onset); its events: none" in err
+    # the onset of the first trial in the sheet, the platform frame for the others: ok
+    vendor_copy(first, first, events=[(ONSET, "", detected[names[0]])])
+    path.write_text(yaml.safe_dump(dict(_with_events(cfg, onset=ONSET),
+                                        stability=dict(cfg["stability"], velocity_frame="lab",
+                                                       events={"onset": ONSET}))))
+    _edit_sheet(cfg, _sheet_frames({names[0]: detected[names[0]]}, 0))
+    assert main(["validate", "--config", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert f"perturbation onsets from: {len(names) - 1} c3d_event, 1 trial sheet" in out, out

@@ -152,7 +152,8 @@ def test_validate_lists_every_missing_landmark_of_every_trial(data_dir, tmp_path
     cfg = {"dataset": {"simulated": False, "root": str(tmp_path),
                        "participants": str(tmp_path / "people.tsv"),
                        "trials": str(tmp_path / "trials.tsv")},
-           "markerset": str(root / "config/markersets/plugin_gait.yaml")}
+           "markerset": str(root / "config/markersets/plugin_gait.yaml"),
+           "stability": {"velocity_frame": "lab"}}  # Plug-in Gait has no platform markers
     (tmp_path / "cfg.yaml").write_text(yaml.safe_dump(cfg))
     assert main(["validate", "--config", str(tmp_path / "cfg.yaml")]) == 1
     err = capsys.readouterr().err

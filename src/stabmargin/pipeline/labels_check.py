@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import difflib
 
+import numpy as np
 import pandas as pd
 
 from stabmargin.io.c3d import C3DReadError
+from stabmargin.io.c3d_events import describe_events, find_event
 from stabmargin.io.c3d_header import C3DSummary, read_c3d_summary
 from stabmargin.io.labels import LabelRules
 from stabmargin.kinematics.landmarks import MarkerSet
@@ -24,16 +26,53 @@ def trial_problems(summary: C3DSummary, markerset: MarkerSet, static: bool = Fal
     return lines
 
 
-def check_trials(trials: pd.DataFrame, markerset: MarkerSet, rules: LabelRules) -> int:
+def onset_source(summary: C3DSummary, row, markerset: MarkerSet, stability: dict
+                 ) -> tuple[str | None, list[str]]:
+    """Where a trial's perturbation onset will come from (``trial sheet``, ``c3d_event``,
+    ``platform``; None for other conditions) and the problems ``process`` would raise: a named
+    event the file lacks, no platform marker for the onset or for ``velocity_frame: platform``."""
+    platform = [m for m in markerset.platform if m in summary.labels]
+    problems = []
+    if stability.get("velocity_frame", "platform") == "platform" and not platform:
+        problems.append("stability.velocity_frame is 'platform' but the file has no platform "
+                        f"marker ({', '.join(markerset.platform) or 'the marker set lists none'})"
+                        ": set stability.velocity_frame: lab")
+    if row.condition != "perturbation":
+        return None, problems
+    sheet = getattr(row, "onset_frame", None)
+    if sheet is not None and np.isfinite(sheet):
+        return "trial sheet", problems
+    events = stability.get("events") or {}
+    if events.get("onset"):
+        if find_event(summary.events, events["onset"], events.get("context")) is None:
+            context = f" with context '{events['context']}'" if events.get("context") else ""
+            problems.append(f"no event '{events['onset']}'{context} (stability.events.onset); "
+                            f"its events: {describe_events(summary.events)}")
+        return "c3d_event", problems
+    if not platform:
+        problems.append("no perturbation onset: the file has no platform marker; give it in "
+                        "the trial sheet (onset_frame) or as a C3D event (stability.events.onset)")
+    return "platform", problems
+
+
+def check_trials(trials: pd.DataFrame, markerset: MarkerSet, rules: LabelRules,
+                 stability: dict | None = None) -> dict:
     """Check the labels of every trial of ``trials`` (columns participant, trial, path,
-    condition) against ``markerset``; returns the number checked.
+    condition, optional onset_frame) against ``markerset``, and with the configuration's
+    ``stability`` section where each perturbation onset will come from (:func:`onset_source`).
+
+    Returns
+    -------
+    dict
+        ``checked`` (trials checked) and ``onsets`` (source -> number of perturbation trials).
 
     Raises
     ------
     ValueError
-        One message listing every unreadable file and every missing landmark of every trial.
+        One message listing every unreadable file, every missing landmark and every onset that
+        cannot be had, of every trial.
     """
-    problems = []
+    problems, onsets = [], {}
     wanted = markerset.referenced_markers()
     for row in trials.itertuples():
         try:
@@ -41,12 +80,18 @@ def check_trials(trials: pd.DataFrame, markerset: MarkerSet, rules: LabelRules) 
         except C3DReadError as exc:
             problems.append(f"  {row.participant}/{row.trial}: {exc}")
             continue
-        for line in trial_problems(summary, markerset, row.condition == "static"):
+        lines = trial_problems(summary, markerset, row.condition == "static")
+        if stability is not None:
+            source, more = onset_source(summary, row, markerset, stability)
+            lines += more
+            if source:
+                onsets[source] = onsets.get(source, 0) + 1
+        for line in lines:
             problems.append(f"  {row.participant}/{row.trial} ({row.path}): {line}")
     if problems:
         raise ValueError(f"{len(problems)} problem(s) with the trials and marker set "
                          f"'{markerset.name}':\n" + "\n".join(problems))
-    return len(trials)
+    return {"checked": len(trials), "onsets": onsets}
 
 
 def describe(summary: C3DSummary, markerset: MarkerSet | None = None) -> list[str]:
