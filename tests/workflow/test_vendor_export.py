@@ -97,6 +97,9 @@ def test_the_vendor_export_runs_to_a_report_with_outcomes_and_qc(vendor_run):
     assert (qc["velocity_frame"] == "lab").all() and (qc["platform_markers_used"] == 0).all()
     assert (qc["floor_source"] == "static trial 'static'").all()
     assert (pert_qc["step_reference"] == "other foot").all()
+    # the QC summary the report shows says it too
+    summary = pd.read_csv(results / "qc_summary.csv")
+    assert {"onset_source", "velocity_frame", "floor_source"} <= set(summary.columns)
     # Table 4.2 without quiet stance says so
     table = (results / "table_4_2.csv").read_text()
     assert "n/a (no quiet-stance CoM)" in table

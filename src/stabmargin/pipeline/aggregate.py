@@ -28,7 +28,9 @@ def aggregate(participant_dirs: list[str | Path], out_dir: Path) -> dict[str, pd
 
 
 QC_COLUMNS = ["participant", "trial", "condition", "direction", "n_frames", "n_gaps_filled",
-              "n_gaps_left", "n_samples_filled", "never_seen_markers", "onset_frame", "stepped"]
+              "n_gaps_left", "n_samples_filled", "never_seen_markers", "onset_frame",
+              "onset_source", "window_end_frame", "window_end_source", "velocity_frame",
+              "floor_source", "stepped"]
 
 
 def qc_summary(qc: pd.DataFrame) -> pd.DataFrame:

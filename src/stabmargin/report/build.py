@@ -80,7 +80,7 @@ ARTEFACTS = {
                         "the others); the variances (cm²) of the random intercepts and the residual."),
     "lateral/figure_6_4.svg": ("study2", "Figure 6.4 — states at P1", "FSR boundaries with every trial's state at P1."),
     "lateral/figure_6_6.svg": ("study2", "Figure 6.6 — states at P2", "FSR boundaries with every trial's state at P2."),
-    "study1/qc_summary.csv": ("qc", "Trial quality control", "Gaps filled and left, onset, stepping per trial."),
+    "study1/qc_summary.csv": ("qc", "Trial quality control", "Gaps filled and left, onset and window end (and where each came from), velocity frame, floor of foot contact, stepping per trial."),
     "study1/exclusions.csv": ("qc", "Exclusions", "Trials excluded from the statistics, each with its reason."),
 }
 EXPORT_SUFFIXES = (".csv", ".tex", ".pdf", ".svg")
