@@ -1,6 +1,7 @@
 """Study 2 on a study without quiet-stance trials (issue 18): the lateral stage runs, and what
 needs a quiet trial (its ξ rows of Table 6.3, its ANOVA) says it is not available and why."""
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -59,3 +60,39 @@ def test_lateral_runs_without_quiet_trials_and_says_what_is_missing(small_cohort
     assert set(rows["fsr_model"]) == {"Hof", "S"}
     assert (rows["mean_sd_cm"] == "n/a (no quiet-stance trial)").all()
     assert json.loads((lateral / "lateral_meta.json").read_text())["quiet_stance"] == NO_QUIET
+
+
+def test_lateral_without_platform_markers_says_why_nothing_can_be_analysed(small_cohort, tmp_path,
+                                                                         capsys):
+    """P1/P2 are instants of the platform velocity: with the platform untracked they are not
+    taken from a velocity of zeros (old code: P1 = P2 = the onset), the stage says why."""
+    from helpers.vendor import vendor_copy
+
+    data = tmp_path / "data"
+    shutil.copytree(small_cohort["dir"], data)
+    for path in data.glob("P01/*.c3d"):
+        vendor_copy(path, path, drop=lambda lab: lab.startswith("PLT"))
+    truth = pd.read_csv(data / "truth" / "trials_truth.tsv", sep="\t", dtype=str,
+                        keep_default_na=False).set_index("trial")["onset_frame"]
+    sheet = pd.read_csv(data / "trials.tsv", sep="\t", dtype=str, keep_default_na=False)
+    sheet = sheet[sheet["condition"] != "quiet"].assign(onset_frame=lambda s: s["trial"].map(truth))
+    sheet.to_csv(data / "trials.tsv", sep="\t", index=False)
+    cfg = dict(small_cohort["config"], stability=dict(small_cohort["config"]["stability"],
+                                                      velocity_frame="lab"))
+    cfg["dataset"] = dict(cfg["dataset"], trials=str(data / "trials.tsv"), root=str(data),
+                          participants=str(data / "participants.tsv"))
+    person, trials = participant_sheets(cfg["dataset"], "P01")
+    tables = process_participant(cfg, person, trials)
+    results = tmp_path / "results"
+    out = results / "study1" / "participants" / "P01"
+    out.mkdir(parents=True)
+    write_tables(tables, {k: out / f"{k}.parquet" for k in ("timeseries", "qc")})
+    tables["qc"].to_parquet(results / "study1" / "qc.parquet")
+    cfg["results_dir"] = str(results)
+    (tmp_path / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    assert main(["lateral", "--config", str(tmp_path / "cfg.yaml"),
+                 "--fsr", str(_fsr(tmp_path))]) == 1
+    err = capsys.readouterr().err
+    assert "the large leftward trials (P01/left_large_1) have no platform markers, and P1/P2 " \
+           "are instants of the platform's motion" in err, err
+    assert not (results / "lateral" / "mos.csv").exists()

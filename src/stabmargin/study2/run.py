@@ -161,7 +161,12 @@ def cmd_lateral(args) -> None:
     fsr = by_rule[rule]
     mos_all, decisions = lateral_tables(results, by_rule, cfg)
     if mos_all.empty:
-        raise ValueError("no large leftward perturbation or quiet trial to analyse")
+        untracked = [f"{d['participant']}/{d['trial']}" for d in decisions.to_dict("records")
+                     if d.get("note") == NO_PLATFORM] if len(decisions) else []
+        raise ValueError("no large leftward perturbation or quiet trial to analyse" + (
+            f": the large leftward trials ({', '.join(untracked)}) have no platform markers, "
+            "and P1/P2 are instants of the platform's motion; run without the FSR stages "
+            "(fsr.enabled: false) or with the platform tracked" if untracked else ""))
     mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     analyses = event_anovas(mos, cfg)
     table = lateral.summary_table(mos)
