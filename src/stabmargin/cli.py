@@ -37,7 +37,8 @@ def cmd_validate(args) -> None:
                                  cfg["dataset"]["root"])
     markerset = MarkerSet.from_yaml(cfg["markerset"])
     report = check_trials(trials[trials["include"]], markerset,
-                          LabelRules.from_config(cfg["labels"]), cfg["stability"])
+                          LabelRules.from_config(cfg["labels"]), cfg["stability"],
+                          lateral=cfg["fsr"]["enabled"])
     onsets = ", ".join(f"{n} {where}" for where, n in sorted(report["onsets"].items()))
     print(f"ok: {len(people)} participants, {len(trials)} trials "
           f"({int(trials['include'].sum())} included); {report['checked']} trial files hold every "

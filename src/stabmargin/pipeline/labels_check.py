@@ -26,13 +26,19 @@ def trial_problems(summary: C3DSummary, markerset: MarkerSet, static: bool = Fal
     return lines
 
 
-def onset_source(summary: C3DSummary, row, markerset: MarkerSet, stability: dict
-                 ) -> tuple[str | None, list[str]]:
+def onset_source(summary: C3DSummary, row, markerset: MarkerSet, stability: dict,
+                 lateral: bool = False) -> tuple[str | None, list[str]]:
     """Where a trial's perturbation onset will come from (``trial sheet``, ``c3d_event``,
-    ``platform``; None for other conditions) and the problems ``process`` would raise: a named
-    event the file lacks, no platform marker for the onset or for ``velocity_frame: platform``."""
+    ``platform``; None for other conditions) and the problems the stages would raise: a named
+    event the file lacks, no platform marker for the onset, for ``velocity_frame: platform``
+    or, with ``lateral`` (the FSR stages on), for P1/P2 of a large leftward trial."""
     platform = [m for m in markerset.platform if m in summary.labels]
     problems = []
+    if lateral and not platform and (row.condition, row.direction, row.magnitude) == (
+            "perturbation", "left", "large"):
+        problems.append("the lateral analysis (fsr.enabled) takes P1/P2 from the platform's "
+                        "motion, and the file has no platform marker: track the platform, or "
+                        "set fsr.enabled: false")
     if stability.get("velocity_frame", "platform") == "platform" and not platform:
         problems.append("stability.velocity_frame is 'platform' but the file has no platform "
                         f"marker ({', '.join(markerset.platform) or 'the marker set lists none'})"
@@ -56,10 +62,11 @@ def onset_source(summary: C3DSummary, row, markerset: MarkerSet, stability: dict
 
 
 def check_trials(trials: pd.DataFrame, markerset: MarkerSet, rules: LabelRules,
-                 stability: dict | None = None) -> dict:
+                 stability: dict | None = None, lateral: bool = False) -> dict:
     """Check the labels of every trial of ``trials`` (columns participant, trial, path,
     condition, optional onset_frame) against ``markerset``, and with the configuration's
-    ``stability`` section where each perturbation onset will come from (:func:`onset_source`).
+    ``stability`` section where each perturbation onset will come from (:func:`onset_source`;
+    ``lateral``: the FSR stages, hence the lateral analysis, will run).
 
     Returns
     -------
@@ -82,7 +89,7 @@ def check_trials(trials: pd.DataFrame, markerset: MarkerSet, rules: LabelRules,
             continue
         lines = trial_problems(summary, markerset, row.condition == "static")
         if stability is not None:
-            source, more = onset_source(summary, row, markerset, stability)
+            source, more = onset_source(summary, row, markerset, stability, lateral)
             lines += more
             if source:
                 onsets[source] = onsets.get(source, 0) + 1
