@@ -19,7 +19,8 @@ def complete_cases(data: pd.DataFrame, dv: str, within: str, subject: str,
     sub = data[data[within].isin(levels)]
     wide = sub.pivot_table(index=subject, columns=within, values=dv, aggfunc="mean")
     # pivot_table drops a subject whose every value is NaN: it must be dropped here, not kept
-    wide = wide.reindex(index=pd.unique(sub[subject]), columns=levels)
+    wide = wide.reindex(index=wide.index.union(pd.Index(pd.unique(sub[subject]))),
+                        columns=levels)  # union: sorted, as pivot_table's own index
     ok = np.isfinite(wide.to_numpy(dtype=float)).all(axis=1)
     dropped = [s for s, keep in zip(wide.index, ok) if not keep]
     return sub[~sub[subject].isin(dropped)], dropped
