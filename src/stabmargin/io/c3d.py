@@ -81,6 +81,27 @@ def analog_samples_in_header(path: str | Path) -> int | None:
     return None if words is None else words[2]
 
 
+def open_c3d(path: str | Path):
+    """The ezc3d object of a C3D file (header, parameters, points, analogs), read once and handed
+    to :func:`markers_from` and :func:`stabmargin.io.forceplates.plates_from`.
+
+    Raises
+    ------
+    C3DReadError
+        One line naming the file and the reason, for a missing or unreadable file.
+    """
+    import ezc3d
+
+    path = Path(path)
+    if not path.is_file():
+        raise C3DReadError(f"{path}: file not found")
+    try:
+        return ezc3d.c3d(str(path))
+    except Exception as exc:  # ezc3d raises OSError/RuntimeError/IndexError with C++ messages
+        reason = str(exc).replace("\n", " ").strip() or type(exc).__name__
+        raise C3DReadError(f"{path}: unreadable C3D ({reason})") from None
+
+
 def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
              strip_prefix: bool = True, markers: list[str] | None = None,
              labels: LabelRules | dict | None = None) -> MarkerData:
@@ -104,13 +125,16 @@ def read_c3d(path: str | Path, axis_map: dict[str, str] | None = None,
     C3DReadError
         One line naming the file and the reason, for any unreadable file.
     """
-    import ezc3d
+    return markers_from(open_c3d(path), path, axis_map, strip_prefix, markers, labels)
 
+
+def markers_from(c3d, path: str | Path, axis_map: dict[str, str] | None = None,
+                 strip_prefix: bool = True, markers: list[str] | None = None,
+                 labels: LabelRules | dict | None = None) -> MarkerData:
+    """The marker trajectories of an ezc3d object read from ``path`` (:func:`open_c3d`); the
+    arguments and errors are those of :func:`read_c3d`."""
     path = Path(path)
-    if not path.is_file():
-        raise C3DReadError(f"{path}: file not found")
     try:
-        c3d = ezc3d.c3d(str(path))
         point = c3d["parameters"]["POINT"]
         labels_in_file = [str(s).strip() for s in point["LABELS"]["value"]]
         file_prefixes, subject_names = subject_lists(c3d["parameters"])

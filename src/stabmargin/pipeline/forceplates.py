@@ -4,27 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from stabmargin.io.c3d import C3DReadError
-from stabmargin.io.forceplates import ForcePlateData, read_force_plates
+from stabmargin.io.forceplates import ForcePlateData
 from stabmargin.kinematics.forceplates import PlateSettings, plate_series
 
 COLUMNS = ("fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz_nm", "cop_x_m", "cop_y_m", "cop_z_m")
-
-
-def read_plates(trials: pd.DataFrame, axis_map: dict, section: dict
-                ) -> tuple[dict[str, ForcePlateData | None], list[str]]:
-    """Every trial's force plates (None for all when ``force_plates.enabled`` is false) and the
-    problems, one line per file, so that they are raised with the other input problems."""
-    plates, problems = {}, []
-    for row in trials.itertuples():
-        plates[row.trial] = None
-        if not section["enabled"] or row.condition == "static":
-            continue
-        try:
-            plates[row.trial] = read_force_plates(row.path, axis_map)
-        except C3DReadError as exc:
-            problems.append(f"{exc} (set force_plates.enabled: false to skip the plates)")
-    return plates, problems
 
 
 def empty_table() -> pd.DataFrame:

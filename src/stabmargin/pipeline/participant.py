@@ -9,11 +9,12 @@ import pandas as pd
 
 from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.io.tables import project_relative, write_all_or_nothing
-from stabmargin.io.c3d import C3DReadError, read_c3d
+from stabmargin.io.c3d import C3DReadError
+from stabmargin.io.forceplates import ForcePlateReadError, read_trial
 from stabmargin.io.labels import LabelRules
 from stabmargin.markers import MarkerData
 from stabmargin.kinematics.landmarks import MarkerSet, MarkerSetError, calibrate_clusters
-from stabmargin.pipeline.forceplates import empty_table, plates_table, read_plates
+from stabmargin.pipeline.forceplates import empty_table, plates_table
 from stabmargin.pipeline.points import points_table
 from stabmargin.pipeline.support import hull_summary
 from stabmargin.pipeline.trial import (TrialSettings, kinematics, model_series,
@@ -41,18 +42,26 @@ class Setup:
 
 
 def read_all(trials: pd.DataFrame, axis_map: dict, markers: list[str] | None = None,
-             labels: LabelRules | None = None) -> dict[str, MarkerData]:
-    """Read every trial's C3D file (only ``markers``, if given, by the label rules ``labels``);
-    raise one error naming every unreadable file."""
-    data, problems = {}, []
+             labels: LabelRules | None = None, plates: dict | None = None
+             ) -> tuple[dict[str, MarkerData], dict]:
+    """Read every trial's C3D file once: its markers (only ``markers``, if given, by the label
+    rules ``labels``) and, by the ``force_plates`` section ``plates``, its force plates (None
+    for static trials, and for all when the section is off or not given); raise one error
+    naming every unreadable file."""
+    data, found, problems = {}, {}, []
     for row in trials.itertuples():
+        wanted = bool(plates and plates["enabled"] and row.condition != "static")
         try:
-            data[row.trial] = read_c3d(row.path, axis_map, markers=markers, labels=labels)
+            data[row.trial], found[row.trial] = read_trial(
+                row.path, axis_map, markers, labels, wanted,
+                bool(plates and plates["remove_zero_offset"]))
+        except ForcePlateReadError as exc:
+            problems.append(f"{exc} (set force_plates.enabled: false to skip the plates)")
         except C3DReadError as exc:
             problems.append(str(exc))
     if problems:
         raise TrialInputError("\n".join(problems))
-    return data
+    return data, found
 
 
 def summary_rows(series: dict, rate_hz: float) -> dict[str, dict]:
@@ -88,10 +97,8 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     setup = Setup.from_config(cfg)
     pid = participant["participant"]
     trials = trials[trials["include"]]
-    data = read_all(trials, setup.axis_map, setup.markerset.referenced_markers(), setup.labels)
-    plates, problems = read_plates(trials, setup.axis_map, cfg["force_plates"])
-    if problems:
-        raise TrialInputError("\n".join(problems))
+    data, plates = read_all(trials, setup.axis_map, setup.markerset.referenced_markers(),
+                            setup.labels, cfg["force_plates"])
     calibration = {}
     if setup.markerset.cluster_definitions():
         static = trials[trials["condition"] == "static"]
