@@ -71,7 +71,9 @@ def test_a_synthetic_type2_plate_gives_its_force_and_cop(tmp_path):
     np.testing.assert_allclose(plates.forces_n[:, 0], np.tile(GRF_N, (2000, 1)), atol=1e-4)
     np.testing.assert_allclose(plates.centre_m[0], CENTRE_MM / 1000)
     table, qc = plates_table("t", plates, 1, 200, _section(), None)
-    assert qc == {"force_plates": 1, "force_plate_loaded_frames": 200} and table["loaded"].all()
+    assert qc == {"force_plates": 1, "force_plate_loaded_frames": 200,
+                  "force_plate_zero": "not applied: ZERO = [1, 0] is no range"}
+    assert table["loaded"].all()
     np.testing.assert_allclose(table[["fx_n", "fy_n", "fz_n"]], np.tile(GRF_N, (200, 1)), atol=1e-3)
     expected = (CENTRE_MM + COP_OFFSET_MM) / 1000
     np.testing.assert_allclose(table[["cop_x_m", "cop_y_m", "cop_z_m"]],

@@ -22,10 +22,12 @@ def plates_table(trial: str, plates: ForcePlateData | None, first_frame: int, n_
                  section: dict, platform_m: np.ndarray | None = None
                  ) -> tuple[pd.DataFrame, dict]:
     """One trial's rows (frame × plate, plate numbered from 1) and its QC columns:
-    ``force_plates`` (plates in the file) and ``force_plate_loaded_frames`` (frames in which
-    at least one plate carries at least ``cop_threshold_n``)."""
+    ``force_plates`` (plates in the file), ``force_plate_loaded_frames`` (frames in which
+    at least one plate carries at least ``cop_threshold_n``) and ``force_plate_zero`` (whether
+    the FORCE_PLATFORM:ZERO baseline was removed, and why not)."""
     if plates is None or plates.n_plates == 0:
-        return empty_table(), {"force_plates": 0, "force_plate_loaded_frames": 0}
+        return empty_table(), {"force_plates": 0, "force_plate_loaded_frames": 0,
+                               "force_plate_zero": ""}
     if plates.forces_n.shape[0] != n_frames * plates.samples_per_frame:
         raise ValueError(f"{plates.source}: the force plates cover "
                          f"{plates.forces_n.shape[0] // plates.samples_per_frame} frames, the "
@@ -44,4 +46,5 @@ def plates_table(trial: str, plates: ForcePlateData | None, first_frame: int, n_
     table.insert(0, "trial", trial)
     table["loaded"] = s["loaded"].reshape(-1)
     return table, {"force_plates": n_plates,
-                   "force_plate_loaded_frames": int(s["loaded"].any(axis=1).sum())}
+                   "force_plate_loaded_frames": int(s["loaded"].any(axis=1).sum()),
+                   "force_plate_zero": plates.zero_note}
