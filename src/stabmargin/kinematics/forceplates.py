@@ -96,6 +96,14 @@ def platform_acceleration(platform_m: np.ndarray, rate_hz: float) -> np.ndarray:
     return central_difference(central_difference(platform_m, rate_hz), rate_hz)
 
 
+def plate_shift(platform_m: np.ndarray) -> np.ndarray:
+    """Displacement (n, 3) m of plates carried by the platform from where the file states them:
+    the platform position (n, 3) relative to the first frame in which it is seen (zeros if it is
+    never seen; NaN where it is unseen)."""
+    seen = np.flatnonzero(np.isfinite(platform_m).all(axis=1))
+    return platform_m - platform_m[seen[0]] if seen.size else np.zeros_like(platform_m)
+
+
 def plate_series(forces_n: np.ndarray, moments_nm: np.ndarray, centre_m: np.ndarray,
                  analog_rate_hz: float, samples_per_frame: int, settings: PlateSettings,
                  platform_m: np.ndarray | None = None) -> dict[str, np.ndarray]:
@@ -142,8 +150,6 @@ def plate_series(forces_n: np.ndarray, moments_nm: np.ndarray, centre_m: np.ndar
         lever = np.array([0.0, 0.0, -settings.top_com_depth_m])
         force -= inertial[:, None, :]
         moment -= np.cross(lever, inertial)[:, None, :]
-        seen = np.flatnonzero(np.isfinite(platform_m).all(axis=1))
-        if seen.size:
-            centre += (platform_m - platform_m[seen[0]])[:, None, :]
+        centre += plate_shift(platform_m)[:, None, :]
     cop, loaded = centre_of_pressure(force, moment, centre, settings.cop_threshold_n)
     return {"force_n": force, "moment_nm": moment, "cop_m": cop, "loaded": loaded}

@@ -16,7 +16,7 @@ from stabmargin.markers import MarkerData
 from stabmargin.kinematics.landmarks import MarkerSet, MarkerSetError, calibrate_clusters
 from stabmargin.pipeline.forceplates import empty_table, plates_table
 from stabmargin.pipeline.points import points_table
-from stabmargin.pipeline.support import hull_summary
+from stabmargin.pipeline.support import hull_summary, plates_decide_contact
 from stabmargin.pipeline.trial import (TrialSettings, kinematics, model_series,
                                        perturbation_outcomes, timeseries_table,
                                        trochanteric_height)
@@ -137,13 +137,16 @@ def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     for row in trials.itertuples():
         if row.condition == "static":
             continue
-        _one_trial(setup, kins[row.trial], row, troch, tables)
-        tables["points"].append(points_table(row.trial, kins[row.trial], setup.markerset))
-        kin = kins[row.trial]  # force plates: their rows, and their QC columns on the QC row
+        kin = kins[row.trial]  # force plates: their rows, the contact they decide, QC columns
         plates, plate_qc = plates_table(row.trial, part.plates.get(row.trial), kin.data.first_frame,
                                         kin.data.n_frames, cfg["force_plates"], kin.platform_m)
+        kin.contact, contact_counts = plates_decide_contact(
+            kin.feet_m, kin.contact, part.plates.get(row.trial), plates, cfg["force_plates"],
+            kin.platform_m)
+        _one_trial(setup, kin, row, troch, tables)
+        tables["points"].append(points_table(row.trial, kin, setup.markerset))
         tables["forceplates"].append(plates)
-        tables["qc"][-1] = tables["qc"][-1].assign(**plate_qc)
+        tables["qc"][-1] = tables["qc"][-1].assign(**plate_qc, **contact_counts)
     meta = {"participant": pid, "trochanteric_height_m": troch,
             "trochanteric_height_source": troch_source, **setup.settings.columns(),
             "cfg_markerset": setup.markerset.name, "cfg_segment_model": setup.model.name}

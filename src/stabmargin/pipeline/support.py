@@ -1,7 +1,8 @@
 """Foot contact and the base of support of one trial (issue 19), beside ``pipeline.trial``.
 
 Contact is decided once per trial, from the filtered foot markers (``stability.contact``), or
-given by the caller (e.g. from force plates later); every BoS of the trial — the per-axis
+given by the caller; where a force plate lies under one foot, the plate decides
+(:func:`plates_decide_contact`). Every BoS of the trial — the per-axis
 extremes behind MoS_AP/ML, the convex hull behind MoS_hull, the recordings' outline — is built
 from the markers of the feet in contact only.
 """
@@ -10,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from stabmargin.kinematics.filtering import central_difference
+from stabmargin.kinematics.forceplates import plate_shift
 from stabmargin.stability import contact as ct
 
 
@@ -64,3 +66,30 @@ def hull_summary(mos_hull_m: np.ndarray, rate_hz: float) -> dict:
         return {"mos_hull_min_m": np.nan, "mos_hull_min_time_s": np.nan}
     i = int(np.nanargmin(mos_hull_m))
     return {"mos_hull_min_m": float(mos_hull_m[i]), "mos_hull_min_time_s": i / rate_hz}
+
+
+def plates_decide_contact(feet_m: dict[str, np.ndarray], contact: dict[str, np.ndarray],
+                          plates, table, section: dict, platform_m: np.ndarray
+                          ) -> tuple[dict[str, np.ndarray], dict]:
+    """One trial's contact flags with the force plates deciding where one foot stands on a plate
+    (``stability.contact.plate_contact``; ``force_plates.contact_from_plates``), and the QC
+    counts per side: ``contact_plate_frames_<side>`` (frames decided by a plate) and
+    ``contact_plate_agree_frames_<side>`` (of those, frames where the marker rule agrees).
+
+    ``plates``: the trial's ``ForcePlateData`` (or None); ``table``: its rows of the
+    ``forceplates`` table (frame × plate, with ``loaded``); ``contact``: the markers' flags."""
+    counts = {f"contact_plate_{what}_frames_{side}": 0 for side in feet_m
+              for what in ("decided", "agree")}
+    if plates is None or plates.n_plates == 0 or not section["contact_from_plates"]:
+        return contact, counts
+    n = len(platform_m)
+    loaded = table["loaded"].to_numpy(bool).reshape(n, plates.n_plates)
+    corners = plates.corners_m
+    if section["move_with_platform"]:
+        corners = corners[None] + plate_shift(platform_m)[:, None, None, :]
+    flags, decided = ct.plate_contact(feet_m, contact, loaded, corners)
+    for side in feet_m:
+        counts[f"contact_plate_decided_frames_{side}"] = int(decided[side].sum())
+        counts[f"contact_plate_agree_frames_{side}"] = int(
+            (decided[side] & (flags[side] == np.asarray(contact[side], bool))).sum())
+    return flags, counts

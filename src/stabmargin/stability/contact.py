@@ -110,3 +110,72 @@ def contact_points(feet_m: dict[str, np.ndarray], contact: dict[str, np.ndarray]
         mask = np.asarray(contact[side], bool)[:, None, None]
         parts.append(np.where(mask, foot, np.nan))
     return np.concatenate(parts, axis=1)
+
+
+def _inside_outline(points_xy: np.ndarray, outline_xy: np.ndarray) -> np.ndarray:
+    """Whether each point (..., k, 2) lies in (or on) a convex quadrilateral (..., 4, 2) given by
+    its corners in any order (sorted here by angle about their centre)."""
+    centre = outline_xy.mean(axis=-2, keepdims=True)
+    angle = np.arctan2(outline_xy[..., 1] - centre[..., 1], outline_xy[..., 0] - centre[..., 0])
+    ordered = np.take_along_axis(outline_xy, np.argsort(angle, axis=-1)[..., None], axis=-2)
+    a = ordered[..., None, :, :]                              # (..., 1, 4, 2)
+    ab = np.roll(ordered, -1, axis=-2)[..., None, :, :] - a    # edges, counter-clockwise
+    ap = points_xy[..., :, None, :] - a                        # (..., k, 4, 2)
+    with np.errstate(invalid="ignore"):
+        cross = ab[..., 0] * ap[..., 1] - ab[..., 1] * ap[..., 0]
+        return (cross >= 0).all(axis=-1)
+
+
+def plate_contact(feet_m: dict[str, np.ndarray], marker_contact: dict[str, np.ndarray],
+                  plate_loaded: np.ndarray, plate_corners_m: np.ndarray
+                  ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Contact flags where force plates decide them, the markers' flags elsewhere.
+
+    A plate decides a foot's contact in a frame only while no marker of any other foot is over
+    it (else its force would be shared), and then:
+
+    - the foot is on the plate (every seen BoS marker of the foot inside the plate's horizontal
+      outline): in contact if and only if the plate is loaded;
+    - the foot is across the plate's edge (some of its markers over it) and the plate is loaded:
+      in contact (the load is this foot's); unloaded, it says nothing (the foot may stand on
+      the floor beside it), and the markers decide.
+
+    In every other frame (no plate under the foot, both feet over one plate, no marker of the
+    foot seen) the marker flags stand.
+
+    Parameters
+    ----------
+    feet_m : dict of side -> ndarray, shape (n, k_side, 3)
+        BoS markers of each foot, metres (NaN where unseen).
+    marker_contact : dict of side -> ndarray of bool, shape (n,)
+        Contact flags from the markers (:func:`foot_contact`).
+    plate_loaded : ndarray of bool, shape (n, n_plates)
+        Vertical force at or above the threshold, per plate.
+    plate_corners_m : ndarray, shape (n_plates, 4, 3) or (n, n_plates, 4, 3)
+        Corners of each plate's surface, metres, fixed or per frame (a plate on a moving
+        platform).
+
+    Returns
+    -------
+    contact : dict of side -> ndarray of bool, shape (n,)
+    decided : dict of side -> ndarray of bool, shape (n,)
+        Frames in which a plate decided that foot's contact.
+    """
+    loaded = np.asarray(plate_loaded, bool)
+    n, n_plates = loaded.shape
+    corners = np.broadcast_to(np.asarray(plate_corners_m, float)[..., :2], (n, n_plates, 4, 2))
+    on, touches = {}, {}
+    for side, foot in feet_m.items():
+        seen = np.isfinite(foot).all(axis=-1)                                  # (n, k)
+        inside = _inside_outline(foot[:, None, :, :2], corners) & seen[:, None, :]  # (n, p, k)
+        touches[side] = inside.any(axis=-1)
+        on[side] = seen.any(axis=-1)[:, None] & (inside | ~seen[:, None, :]).all(axis=-1)
+    contact, decided = {}, {}
+    for side in feet_m:
+        others = [touches[s] for s in feet_m if s != side]
+        shared = np.any(others, axis=0) if others else np.zeros((n, n_plates), bool)
+        decides = (on[side] | (touches[side] & loaded)) & ~shared              # (n, p)
+        decided[side] = decides.any(axis=1)
+        contact[side] = np.where(decided[side], (decides & loaded).any(axis=1),
+                                 np.asarray(marker_contact[side], bool))
+    return contact, decided
