@@ -72,18 +72,67 @@ def bos_convex_hull(points_m: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n_frames, p, 3)
-        Hull vertices counter-clockwise seen from above (x-y plane), in their
-        measured 3D positions, padded with NaN rows. Frames with fewer than three
-        valid points are all NaN.
+        Hull vertices counter-clockwise seen from above (x-y plane), from the point with the
+        smallest x (then y), in their measured 3D positions, padded with NaN rows. Frames with
+        fewer than three valid points are all NaN; collinear points give the two ends.
     """
     points_m = np.asarray(points_m, float)
     out = np.full_like(points_m, np.nan)
-    for f, frame in enumerate(points_m):  # per frame: p is small, n is the long axis
+    done = _hull_all_frames(points_m, out)
+    for f in np.flatnonzero(~done):  # degenerate frames (near-collinear, repeated points)
+        frame = points_m[f]
         pts = frame[np.isfinite(frame).all(axis=1)]
         if len(pts) >= 3:
             hull = pts[_hull_2d(pts[:, :2])]
             out[f, :len(hull)] = hull
     return out
+
+
+def _hull_all_frames(points_m: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """Convex hulls of every frame at once (p is small, n long): the directed edge i -> j is a
+    counter-clockwise hull edge when every other point lies strictly to its left; the hull is
+    walked from its lexicographically smallest point along those edges. Fills ``out`` for the
+    frames it solves and returns them (n,) bool; frames with fewer than three valid points
+    count as solved (left NaN), degenerate ones (a triple within rounding of collinear, or
+    not exactly one edge out of each vertex) are left to the caller."""
+    n, p = points_m.shape[:2]
+    valid = np.isfinite(points_m).all(axis=-1)
+    xy = np.where(valid[..., None], points_m[..., :2], 0.0)
+    d = xy[:, None, :, :] - xy[:, :, None, :]                  # d[f, i, j] = p_j - p_i
+    # cross[f, i, j, k] = (p_j - p_i) × (p_k - p_i)
+    cross = d[:, :, :, None, 0] * d[:, :, None, :, 1] - d[:, :, :, None, 1] * d[:, :, None, :, 0]
+    pair = valid[:, :, None] & valid[:, None, :] & ~np.eye(p, dtype=bool)
+    triple = pair[..., None] & valid[:, None, None, :] & ~np.eye(p, dtype=bool)[None, :, None, :] \
+        & ~np.eye(p, dtype=bool)[None, None, :, :]
+    scale = np.abs(xy).max(axis=(1, 2), initial=0.0) + 1.0
+    near = (np.abs(cross) <= 1e-12 * scale[:, None, None, None] ** 2) & triple
+    edge = pair & np.where(triple, cross > 0, True).all(axis=-1)  # (n, i, j)
+    n_valid = valid.sum(axis=1)
+    out_degree = edge.sum(axis=2)
+    hull_vertex = out_degree > 0
+    solved = (n_valid < 3) | (~near.any(axis=(1, 2, 3)) & (out_degree <= 1).all(axis=1)
+                              & (edge.sum(axis=1) == out_degree).all(axis=1)
+                              & (hull_vertex.sum(axis=1) >= 3))
+    succ = np.argmax(edge, axis=2)                              # (n, p)
+    keys = np.where(valid, xy[..., 0], np.inf), np.where(valid, xy[..., 1], np.inf)
+    start = np.lexsort((keys[1], keys[0]), axis=-1)[:, 0] if p else np.zeros(n, int)
+    rows = np.arange(n)
+    order = np.empty((n, p), int)
+    order[:, 0] = start
+    for t in range(1, p):
+        order[:, t] = succ[rows, order[:, t - 1]]
+    m = hull_vertex.sum(axis=1)
+    todo = solved & (n_valid >= 3)
+    # the walk must come back to its start after exactly m edges, every vertex once
+    back = succ[rows, order[rows, np.maximum(m - 1, 0)]] == start
+    todo &= back & hull_vertex[rows, start]
+    distinct = np.array([len(set(o[:k])) == k for o, k in zip(order[todo], m[todo])], bool)
+    ok_rows = rows[todo][distinct]
+    solved &= ~todo | np.isin(rows, ok_rows)
+    for k in np.unique(m[ok_rows]):
+        f = ok_rows[m[ok_rows] == k]
+        out[f, :k] = points_m[f[:, None], order[f, :k]]
+    return solved
 
 
 def signed_distance_to_polygon(point_xy: np.ndarray, polygon_xy: np.ndarray) -> float:
