@@ -32,7 +32,15 @@ medians of the per-repetition ratios, and the ratio of the two sides' medians wi
 taken off both (the processing after the read, which the read dominates). Benchmarks print; they
 assert nothing.
 
-Targets (issue 2): ours / bare read <= 1.5; Kinetics Toolkit / ours >= 3.
+A second table (issue 19) times the whole per-trial processing of ``process`` with the force
+plates: one read of the file for markers and plates (``io.forceplates.read_trial``), the
+kinematics above, the plates filtered and resampled with their CoP (``pipeline.forceplates``),
+the plates deciding foot contact, and per model the xCoM, MoS along AP/ML and MoS_hull (the
+convex hull of the feet in contact), against the bare ``ezc3d.c3d(path)`` read of the same
+file, interleaved in the same way.
+
+Targets (issue 2): ours / bare read <= 1.5; Kinetics Toolkit / ours >= 3; (issue 19) ours with
+hull and plates / bare read <= 1.5.
 """
 from __future__ import annotations
 
@@ -51,6 +59,10 @@ sys.path.insert(0, str(ROOT / "src"))
 from stabmargin.io.c3d import UNIT_TO_METRE, read_c3d  # noqa: E402
 from stabmargin.kinematics.landmarks import MarkerSet, harrington_hip_centres  # noqa: E402
 from stabmargin.kinematics.segments import SegmentModel  # noqa: E402
+from stabmargin.config import schema_defaults  # noqa: E402
+from stabmargin.io.forceplates import read_trial  # noqa: E402
+from stabmargin.pipeline.forceplates import plates_table  # noqa: E402
+from stabmargin.pipeline.support import plates_decide_contact  # noqa: E402
 from stabmargin.pipeline.trial import TrialSettings, kinematics, model_series  # noqa: E402
 
 MARKERSET = MarkerSet.from_yaml(ROOT / "config/markersets/plugin_gait.yaml")
@@ -58,10 +70,21 @@ MODEL = SegmentModel.from_yaml(ROOT / "config/segment_models/winter_variants.yam
 SETTINGS = TrialSettings()
 MARKERS = MARKERSET.referenced_markers()
 TROCH_HEIGHT_M = 0.85  # both sides: the CoM does not depend on it, xCoM and MoS do
+PLATES = schema_defaults("force_plates")
 
 
 def ours(path: Path) -> dict:
     kin = kinematics(read_c3d(path, markers=MARKERS), MARKERSET, SETTINGS)
+    return model_series(kin, MODEL, SETTINGS, troch_height_m=TROCH_HEIGHT_M)
+
+
+def ours_with_plates(path: Path) -> dict:
+    """The per-trial processing of ``process`` with force plates and MoS_hull (module docstring)."""
+    data, plates = read_trial(path, markers=MARKERS)
+    kin = kinematics(data, MARKERSET, SETTINGS)
+    table, _ = plates_table("trial", plates, data.first_frame, data.n_frames, PLATES, kin.platform_m)
+    kin.contact, _ = plates_decide_contact(kin.feet_m, kin.contact, plates, table, PLATES,
+                                           kin.platform_m)
     return model_series(kin, MODEL, SETTINGS, troch_height_m=TROCH_HEIGHT_M)
 
 
@@ -175,6 +198,18 @@ def main(files: list[Path], repeats: int = 15) -> None:
         notes.append(f"{path.name}: {agreement(path)}")
     print("targets: ours/read <= 1.5 ; KTK/ours >= 3")
     print("\n".join(notes))
+    print("\nwith MoS_hull and force plates (one read for markers and plates, plates filtered, "
+          "resampled, CoP, plate-decided contact, MoS AP/ML and MoS_hull per model)")
+    print(f"{'file':32s} {'plates':>6s} {'ezc3d read':>11s} {'ours+plates':>12s} {'ratio':>7s}")
+    for path in files:
+        n_plates = read_trial(path)[1].n_plates
+        t = interleaved({"read": lambda: ezc3d.c3d(str(path)),
+                         "plates": lambda: ours_with_plates(path)}, repeats)
+        med = {k: statistics.median(v) for k, v in t.items()}
+        ratio = statistics.median(o / r for o, r in zip(t["plates"], t["read"]))
+        print(f"{path.name:32s} {n_plates:6d} {med['read'] * 1e3:9.1f}ms "
+              f"{med['plates'] * 1e3:10.1f}ms {ratio:7.2f}")
+    print("target: ours+plates/read <= 1.5")
 
 
 if __name__ == "__main__":

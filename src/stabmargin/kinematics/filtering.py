@@ -27,18 +27,18 @@ def find_runs(mask: np.ndarray) -> list[tuple[int, int]]:
 def gap_table(points: np.ndarray, labels: list[str], first_frame: int = 1) -> pd.DataFrame:
     """One row per gap of each marker: marker, start_frame, end_frame (inclusive), n_frames,
     and whether the gap touches the start or the end of the trial (cannot be interpolated)."""
-    rows = []
     n = points.shape[0]
     missing = np.isnan(points).any(axis=-1)
-    for j, label in enumerate(labels):
-        for start, stop in find_runs(missing[:, j]):
-            rows.append({"marker": label, "start_frame": first_frame + start,
-                         "end_frame": first_frame + stop - 1, "n_frames": stop - start,
-                         "at_edge": start == 0 or stop == n})
-    table = pd.DataFrame(rows, columns=["marker", "start_frame", "end_frame", "n_frames", "at_edge"])
-    # fixed dtypes, so that a trial without gaps concatenates cleanly with the others
-    return table.astype({"marker": str, "start_frame": "int64", "end_frame": "int64",
-                         "n_frames": "int64", "at_edge": bool})
+    runs = [(j, start, stop) for j in np.flatnonzero(missing.any(axis=0))
+            for start, stop in find_runs(missing[:, j])]
+    j, start, stop = (np.array(v, dtype=np.int64) for v in zip(*runs)) if runs else (
+        np.zeros(0, np.int64),) * 3
+    # fixed dtypes, so that a trial without gaps concatenates cleanly with the others; built
+    # column-wise (a DataFrame of row dicts and astype cost more than the rest of the table)
+    return pd.DataFrame({"marker": pd.Series(np.asarray(labels, dtype=object)[j] if runs else [],
+                                             dtype=object).astype(str),
+                         "start_frame": first_frame + start, "end_frame": first_frame + stop - 1,
+                         "n_frames": stop - start, "at_edge": (start == 0) | (stop == n)})
 
 
 def fill_gaps(points: np.ndarray, max_gap_frames: int) -> tuple[np.ndarray, np.ndarray]:

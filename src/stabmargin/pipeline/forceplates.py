@@ -40,11 +40,13 @@ def plates_table(trial: str, plates: ForcePlateData | None, first_frame: int, n_
         raise ValueError(f"{plates.source}: {exc} (force_plates settings)") from None
     n_plates = plates.n_plates
     values = np.concatenate([s["force_n"], s["moment_nm"], s["cop_m"]], axis=-1)
-    table = pd.DataFrame(values.reshape(-1, len(COLUMNS)), columns=list(COLUMNS))
-    table.insert(0, "plate", np.tile(np.arange(1, n_plates + 1), n_frames))
-    table.insert(0, "frame", np.repeat(np.arange(n_frames) + first_frame, n_plates))
-    table.insert(0, "trial", trial)
-    table["loaded"] = s["loaded"].reshape(-1)
+    values = values.reshape(-1, len(COLUMNS))
+    table = pd.DataFrame({"trial": pd.Series([trial], dtype=str).repeat(len(values)).to_numpy(),
+                          "frame": np.repeat(np.arange(n_frames, dtype=np.int64) + first_frame,
+                                             n_plates),
+                          "plate": np.tile(np.arange(1, n_plates + 1, dtype=np.int64), n_frames),
+                          **{c: values[:, k] for k, c in enumerate(COLUMNS)},
+                          "loaded": s["loaded"].reshape(-1)})
     return table, {"force_plates": n_plates,
                    "force_plate_loaded_frames": int(s["loaded"].any(axis=1).sum()),
                    "force_plate_zero": plates.zero_note}

@@ -126,9 +126,12 @@ def _hull_all_frames(points_m: np.ndarray, out: np.ndarray) -> np.ndarray:
     # the walk must come back to its start after exactly m edges, every vertex once
     back = succ[rows, order[rows, np.maximum(m - 1, 0)]] == start
     todo &= back & hull_vertex[rows, start]
-    distinct = np.array([len(set(o[:k])) == k for o, k in zip(order[todo], m[todo])], bool)
-    ok_rows = rows[todo][distinct]
-    solved &= ~todo | np.isin(rows, ok_rows)
+    # ... and not before (each vertex has one edge in and one out, so the walk is a cycle:
+    # back at the start after m edges and not earlier means it went through all m vertices)
+    early = ((order[:, 1:] == start[:, None]) & (np.arange(1, p) < m[:, None])).any(axis=1)
+    todo &= ~early
+    ok_rows = rows[todo]
+    solved &= todo | (n_valid < 3)
     for k in np.unique(m[ok_rows]):
         f = ok_rows[m[ok_rows] == k]
         out[f, :k] = points_m[f[:, None], order[f, :k]]
