@@ -89,51 +89,51 @@ def bos_convex_hull(points_m: np.ndarray) -> np.ndarray:
 
 
 def _hull_all_frames(points_m: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """Convex hulls of every frame at once (p is small, n long): the directed edge i -> j is a
-    counter-clockwise hull edge when every other point lies strictly to its left; the hull is
-    walked from its lexicographically smallest point along those edges. Fills ``out`` for the
-    frames it solves and returns them (n,) bool; frames with fewer than three valid points
-    count as solved (left NaN), degenerate ones (a triple within rounding of collinear, or
-    not exactly one edge out of each vertex) are left to the caller."""
+    """Convex hulls of every frame at once (p is small, n long) by gift wrapping: from the
+    lexicographically smallest point, the next vertex is the point with no other point to the
+    right of the edge towards it (the farthest of collinear ones), until the walk is back.
+    Fills ``out`` for the frames it solves and returns them (n,) bool; frames with fewer than
+    three valid points count as solved (left NaN); degenerate ones (a point within rounding
+    of a hull edge's line, repeated points) are left to the caller."""
     n, p = points_m.shape[:2]
     valid = np.isfinite(points_m).all(axis=-1)
-    xy = np.where(valid[..., None], points_m[..., :2], 0.0)
-    d = xy[:, None, :, :] - xy[:, :, None, :]                  # d[f, i, j] = p_j - p_i
-    # cross[f, i, j, k] = (p_j - p_i) × (p_k - p_i)
-    cross = d[:, :, :, None, 0] * d[:, :, None, :, 1] - d[:, :, :, None, 1] * d[:, :, None, :, 0]
-    pair = valid[:, :, None] & valid[:, None, :] & ~np.eye(p, dtype=bool)
-    triple = pair[..., None] & valid[:, None, None, :] & ~np.eye(p, dtype=bool)[None, :, None, :] \
-        & ~np.eye(p, dtype=bool)[None, None, :, :]
-    scale = np.abs(xy).max(axis=(1, 2), initial=0.0) + 1.0
-    near = (np.abs(cross) <= 1e-12 * scale[:, None, None, None] ** 2) & triple
-    edge = pair & np.where(triple, cross > 0, True).all(axis=-1)  # (n, i, j)
+    x = np.where(valid, points_m[..., 0], np.inf)
+    y = np.where(valid, points_m[..., 1], np.inf)
     n_valid = valid.sum(axis=1)
-    out_degree = edge.sum(axis=2)
-    hull_vertex = out_degree > 0
-    solved = (n_valid < 3) | (~near.any(axis=(1, 2, 3)) & (out_degree <= 1).all(axis=1)
-                              & (edge.sum(axis=1) == out_degree).all(axis=1)
-                              & (hull_vertex.sum(axis=1) >= 3))
-    succ = np.argmax(edge, axis=2)                              # (n, p)
-    keys = np.where(valid, xy[..., 0], np.inf), np.where(valid, xy[..., 1], np.inf)
-    start = np.lexsort((keys[1], keys[0]), axis=-1)[:, 0] if p else np.zeros(n, int)
     rows = np.arange(n)
-    order = np.empty((n, p), int)
-    order[:, 0] = start
-    for t in range(1, p):
-        order[:, t] = succ[rows, order[:, t - 1]]
-    m = hull_vertex.sum(axis=1)
-    todo = solved & (n_valid >= 3)
-    # the walk must come back to its start after exactly m edges, every vertex once
-    back = succ[rows, order[rows, np.maximum(m - 1, 0)]] == start
-    todo &= back & hull_vertex[rows, start]
-    # ... and not before (each vertex has one edge in and one out, so the walk is a cycle:
-    # back at the start after m edges and not earlier means it went through all m vertices)
-    early = ((order[:, 1:] == start[:, None]) & (np.arange(1, p) < m[:, None])).any(axis=1)
-    todo &= ~early
-    ok_rows = rows[todo]
-    solved &= todo | (n_valid < 3)
-    for k in np.unique(m[ok_rows]):
-        f = ok_rows[m[ok_rows] == k]
+    start = np.lexsort((y, x), axis=-1)[:, 0] if p else np.zeros(n, int)
+    xv, yv = np.where(valid, x, 0.0), np.where(valid, y, 0.0)
+    tol = 1e-12 * (np.maximum(np.abs(xv).max(axis=1, initial=0.0),
+                              np.abs(yv).max(axis=1, initial=0.0)) + 1.0) ** 2
+    active = n_valid >= 3
+    solved = ~active
+    order = np.zeros((n, p), int)
+    m = np.zeros(n, int)
+    cur = start.copy()
+    index = np.arange(p)
+    for step in range(p):
+        order[:, step] = cur
+        cx, cy = xv[rows, cur], yv[rows, cur]
+        dx, dy = xv - cx[:, None], yv - cy[:, None]                 # (n, p) from cur
+        others = valid & (index[None, :] != cur[:, None])
+        nxt = np.argmax(others, axis=1)
+        for k in range(p):
+            cr = dx[rows, nxt] * dy[:, k] - dy[rows, nxt] * dx[:, k]
+            farther = dx[:, k] ** 2 + dy[:, k] ** 2 > dx[rows, nxt] ** 2 + dy[rows, nxt] ** 2
+            nxt = np.where(others[:, k] & ((cr < 0) | ((cr == 0) & farther)), k, nxt)
+        # a point other than the edge's ends within rounding of its line: Qhull decides
+        cr = dx[rows, nxt][:, None] * dy - dy[rows, nxt][:, None] * dx
+        close = (np.abs(cr) <= tol[:, None]) & others & (index[None, :] != nxt[:, None])
+        active &= ~close.any(axis=1)
+        closing = active & (nxt == start)
+        m[closing] = step + 1
+        solved |= closing
+        active &= ~closing
+        cur = nxt
+    solved &= (m >= 3) | (n_valid < 3)
+    ok = solved & (n_valid >= 3)
+    for k in np.unique(m[ok]):
+        f = rows[ok & (m == k)]
         out[f, :k] = points_m[f[:, None], order[f, :k]]
     return solved
 
