@@ -188,7 +188,7 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
     rate = kin.data.rate_hz
     seg = segment_coms(model, kin.resolver)
     feet = contact_points(kin.feet_m, kin.contact)
-    hull = st.bos_convex_hull(feet)
+    edges = st.hull_edges(st.bos_convex_hull(feet))  # one BoS polygon, every model's xCoM
     omega = {0: st.eigenfrequency(settings.leg_factor_ap * troch_height_m, settings.gravity_m_s2),
              1: st.eigenfrequency(settings.leg_factor_ml * troch_height_m, settings.gravity_m_s2)}
     bounds = {ax: st.bos_bounds(feet, ax) for ax in (0, 1)}
@@ -203,7 +203,7 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
             series[f"mos_{name}"] = st.margin_of_stability(xcom, *bounds[ax])
             series[f"xcom_rel_{name}"] = xcom - 0.5 * (bounds[ax][0] + bounds[ax][1])
         series["mos_hull"] = st.mos_hull(np.column_stack([series["xcom_ap"], series["xcom_ml"]]),
-                                         hull)
+                                         edges=edges)
         out[variant] = series
     out["_bos"] = {f"bos_{st.AXIS_NAMES[ax]}_{k}_m": b for ax in (0, 1)
                    for k, b in zip(("min", "max"), bounds[ax])}

@@ -176,7 +176,25 @@ def signed_distance_to_polygon(point_xy: np.ndarray, polygon_xy: np.ndarray) -> 
     return dist if inside else -dist
 
 
-def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray) -> np.ndarray:
+def hull_edges(hull_m: np.ndarray) -> dict[str, np.ndarray]:
+    """The edges of the BoS polygon of every frame (:func:`bos_convex_hull`'s output, shape
+    (n, p, 2 or 3)): ``a`` (n, p, 2) start vertices, ``ab`` (n, p, 2) edge vectors,
+    ``length2`` (n, p), ``valid`` (n, p) real edges, ``m`` (n,) vertex counts. Shared by the
+    MoS_hull of every model of a trial (their xCoMs differ, the BoS does not)."""
+    poly = np.asarray(hull_m, float)[..., :2]
+    p = poly.shape[1]
+    # bos_convex_hull puts each frame's m vertices first: edge i runs to vertex (i + 1) mod m
+    m = np.isfinite(poly).all(axis=-1).sum(axis=1)                          # (n,)
+    idx = np.arange(p)
+    nxt = np.where(idx[None, :] + 1 < m[:, None], idx[None, :] + 1, 0)
+    ab = np.take_along_axis(poly, nxt[..., None], axis=1) - poly
+    length2 = np.einsum("npi,npi->np", ab, ab)
+    return {"a": poly, "ab": ab, "length2": np.where(length2 > 0, length2, 1.0),
+            "valid": idx[None, :] < m[:, None], "m": m}
+
+
+def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray | None = None,
+             edges: dict[str, np.ndarray] | None = None) -> np.ndarray:
     """MoS_hull per frame: signed distance from the xCoM to the boundary of the BoS polygon.
 
     Parameters
@@ -185,6 +203,9 @@ def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray) -> np.ndarray:
         xCoM along x (AP) and y (ML), metres.
     hull_m : ndarray, shape (n, p, 2 or 3)
         BoS polygon per frame (:func:`bos_convex_hull`: vertices in order, NaN-padded), metres.
+    edges : dict, optional
+        :func:`hull_edges` of ``hull_m``, computed once for several xCoMs (then ``hull_m`` may
+        be omitted).
 
     Returns
     -------
@@ -193,26 +214,18 @@ def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray) -> np.ndarray:
         xCoM or the polygon is missing or the polygon has fewer than three vertices (a BoS with
         no area, e.g. fewer than three contact markers seen).
     """
-    poly = np.asarray(hull_m, float)[..., :2]
+    e = edges if edges is not None else hull_edges(hull_m)
+    a, ab, valid = e["a"], e["ab"], e["valid"]
     pt = np.asarray(xcom_xy_m, float)
-    n, p = poly.shape[:2]
-    # bos_convex_hull puts each frame's m vertices first: edge i runs to vertex (i + 1) mod m
-    m = np.isfinite(poly).all(axis=-1).sum(axis=1)                          # (n,)
-    idx = np.arange(p)
-    valid = idx[None, :] < m[:, None]                                        # (n, p)
-    nxt = np.where(idx[None, :] + 1 < m[:, None], idx[None, :] + 1, 0)
-    a = poly
-    ab = np.take_along_axis(poly, nxt[..., None], axis=1) - a
     ap = pt[:, None, :] - a
-    length2 = np.einsum("npi,npi->np", ab, ab)
     with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.clip(np.einsum("npi,npi->np", ap, ab) / np.where(length2 > 0, length2, 1.0), 0, 1)
-        dist = np.linalg.norm(ap - t[..., None] * ab, axis=-1)
-        cross = ab[..., 0] * ap[..., 1] - ab[..., 1] * ap[..., 0]
+        t = np.clip(np.einsum("npi,npi->np", ap, ab) / e["length2"], 0, 1)
+        gap = ap - t[..., None] * ab
+        dist = np.sqrt(np.einsum("npi,npi->np", gap, gap))
+        cross = np.where(valid, ab[..., 0] * ap[..., 1] - ab[..., 1] * ap[..., 0], 0.0)
     dist = np.where(valid, dist, np.inf).min(axis=1)
     # inside a convex polygon the point is on the same side of every edge
-    inside = (np.where(valid, cross >= 0, True).all(axis=1)
-              | np.where(valid, cross <= 0, True).all(axis=1))
+    inside = (cross >= 0).all(axis=1) | (cross <= 0).all(axis=1)
     out = np.where(inside, dist, -dist)
-    out[(m < 3) | ~np.isfinite(pt).all(axis=1)] = np.nan
+    out[(e["m"] < 3) | ~np.isfinite(pt).all(axis=1)] = np.nan
     return out
