@@ -1,4 +1,5 @@
-# Rerun recordings: one .rrd per trial (markers, sticks, CoM per model, xCoM, BoS, platform, MoS),
+# Rerun recordings: one .rrd per trial (markers, sticks, CoM per model, xCoM, BoS, platform, MoS,
+# force plates' CoP and GRF),
 # drawn from what `process` wrote for the participant (nothing recomputed).
 
 
@@ -6,7 +7,7 @@ rule record_participant:
     input:
         sheets(),
         processed=multiext(f"{RESULTS}/study1/participants/{{participant}}/", "points.parquet",
-                 "timeseries.parquet", "qc.parquet"),
+                 "timeseries.parquet", "qc.parquet", "forceplates.parquet"),
         segment_model=config["segment_model"],
         cfg=f"{RESULTS}/config/record.yaml",
     output:

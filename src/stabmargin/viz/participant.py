@@ -1,6 +1,8 @@
 """Per-trial rerun recordings of one participant, drawn from what ``process`` wrote (one .rrd per
-trial): the filtered markers and landmarks (``points.parquet``) and each model's CoM, xCoM and
-MoS (``timeseries.parquet``). Nothing is recomputed, so a recording shows what was analysed."""
+trial): the filtered markers and landmarks (``points.parquet``), each model's CoM, xCoM and
+MoS (``timeseries.parquet``) and, where the trial has force plates, each plate's CoP and ground
+reaction force (``forceplates.parquet``). Nothing is recomputed, so a recording shows what was
+analysed."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -33,13 +35,31 @@ def contact_feet(points: TrialPoints, series: pd.DataFrame) -> np.ndarray:
     return contact_points(feet, contact)
 
 
+def plate_arrays(plates: pd.DataFrame | None, frames: np.ndarray) -> dict:
+    """``force_plates_m`` of :func:`write_trial_recording` from one trial's rows of the
+    ``forceplates`` table: ``"plate <k>"`` -> (CoP (n, 3) m, force (n, 3) N) on ``frames``."""
+    if plates is None or plates.empty:
+        return {}
+    out = {}
+    for k, rows in plates.groupby("plate", sort=True):
+        rows = rows.sort_values("frame")
+        if not np.array_equal(rows["frame"].to_numpy(), frames):
+            raise ValueError(f"force plate {k}: the plate rows and the points cover different "
+                             "frames; run `process` again")
+        out[f"plate {k}"] = (rows[["cop_x_m", "cop_y_m", "cop_z_m"]].to_numpy(float),
+                             rows[["fx_n", "fy_n", "fz_n"]].to_numpy(float))
+    return out
+
+
 def trial_recording_arguments(points: TrialPoints, series: pd.DataFrame, rate_hz: float,
-                              model: SegmentModel, direction: str = "") -> dict:
+                              model: SegmentModel, direction: str = "",
+                              plates: pd.DataFrame | None = None) -> dict:
     """Arguments of :func:`write_trial_recording` for one processed trial.
 
     ``points``: the trial's points; ``series``: its rows of the time-series table (every model);
-    ``model``: the segment model (its segments' ends are the sticks). The MoS plotted is along
-    the perturbation's axis; trials without one get both axes.
+    ``model``: the segment model (its segments' ends are the sticks); ``plates``: its rows of
+    the ``forceplates`` table (none: no plates drawn). The MoS plotted is along the
+    perturbation's axis; trials without one get both axes.
     """
     sticks = {name: (points.resolve(seg.proximal), points.resolve(seg.distal))
               for name, seg in model.segments.items()}
@@ -64,7 +84,8 @@ def trial_recording_arguments(points: TrialPoints, series: pd.DataFrame, rate_hz
                                             col(v, "com_z_m")]) for v in variants},
                 bos_outline_m=bos_convex_hull(feet), platform_m=platform,
                 mos_m={(v if len(axes) == 1 else f"{v} {a.upper()}"): col(v, f"mos_{a}_m")
-                       for v in variants for a in axes})
+                       for v in variants for a in axes},
+                force_plates_m=plate_arrays(plates, points.frames))
 
 
 def record_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame,
@@ -88,9 +109,12 @@ def record_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame,
         raise ValueError(f"{processed_dir}: no processed tables for trial(s) {', '.join(missing)} "
                          f"of participant '{pid}'; run `process` again")
     series = dict(tuple(tables["timeseries"].groupby("trial", sort=False)))
+    plates_path = processed_dir / "forceplates.parquet"  # absent: tables from before issue 19
+    plates = (dict(tuple(pd.read_parquet(plates_path).groupby("trial", sort=False)))
+              if plates_path.exists() else {})
     args = {r.trial: trial_recording_arguments(TrialPoints(tables["points"], r.trial),
                                                series[r.trial], float(rate[r.trial]), model,
-                                               r.direction)
+                                               r.direction, plates.get(r.trial))
             for r in todo}  # every trial checked before the first file is written
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [write_trial_recording(out_dir / f"{t}.rrd", recording_id=f"{pid}/{t}", **a)

@@ -153,6 +153,16 @@ def send_points(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn]
     rr.send_columns(entity, indexes=index, columns=cols, recording=rec, strict=True)
 
 
+def send_arrows(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn],
+                origins: np.ndarray, vectors: np.ndarray) -> None:
+    """Send one moving arrow from ``origins`` along ``vectors`` (each (n, 3)); a frame with a
+    non-finite origin or vector becomes an empty row (nothing drawn)."""
+    ok = valid_rows(np.stack([origins, vectors], axis=1))
+    cols = rr.Arrows3D.columns(origins=origins[ok], vectors=vectors[ok]).partition(
+        ok.astype(np.int32))
+    rr.send_columns(entity, indexes=index, columns=cols, recording=rec, strict=True)
+
+
 def send_strips(rec: rr.RecordingStream, entity: str, index: list[rr.TimeColumn],
                 strips: list[np.ndarray | None]) -> None:
     """Send one line strip per frame (each (k, 3), or None for nothing drawn)."""

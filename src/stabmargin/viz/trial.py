@@ -9,13 +9,17 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from stabmargin.viz.rerun_common import (atomic_recording, checked_shape, closed_polygons,
-                                         entity_part, model_color, send_points, send_scalars,
-                                         send_segment, send_strips, time_columns, valid_rows)
+                                         entity_part, model_color, send_arrows, send_points,
+                                         send_scalars, send_segment, send_strips, time_columns,
+                                         valid_rows)
 
 APPLICATION_ID = "stabmargin_trial"
 MARKER_RADIUS_M = 0.007
 COM_RADIUS_M = 0.02
 LINE_RADIUS_M = 0.004
+#: length of the drawn ground reaction force: 1 m per 1000 N (a 70-kg person's weight: 0.69 m)
+GRF_M_PER_N = 1e-3
+PLATE_COLOR = (255, 140, 0)
 
 
 def _bos_height(bos: np.ndarray) -> np.ndarray:
@@ -35,9 +39,11 @@ def _platform_outline(corners: np.ndarray) -> list[np.ndarray | None]:
     return [np.vstack([c, c[:1]]) if good else None for c, good in zip(ordered, ok)]
 
 
-def _blueprint(models: Sequence[str]) -> rrb.Blueprint:
+def _blueprint(models: Sequence[str], plates: bool = False) -> rrb.Blueprint:
     view3d = rrb.Spatial3DView(origin="world", name="Trial (lab frame, m)")
     plots = [rrb.TimeSeriesView(origin=f"mos/{entity_part(m)}", name=f"MoS {m} (m)") for m in models]
+    if plates:
+        plots.append(rrb.TimeSeriesView(origin="grf", name="Vertical GRF per plate (N)"))
     layout = rrb.Horizontal(view3d, rrb.Vertical(*plots), column_shares=[3, 2]) if plots else view3d
     return rrb.Blueprint(layout, rrb.TimePanel(timeline="time_s"))
 
@@ -89,7 +95,9 @@ def write_trial_recording(path: str | Path, *, rate_hz: float, first_frame: int,
                           coms_m: Mapping[str, np.ndarray], xcom_m: Mapping[str, np.ndarray],
                           bos_outline_m: np.ndarray | Callable[[np.ndarray], np.ndarray],
                           platform_m: np.ndarray | None, mos_m: Mapping[str, np.ndarray],
-                          recording_id: str | None = None) -> Path:
+                          recording_id: str | None = None,
+                          force_plates_m: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None
+                          ) -> Path:
     """Write a .rrd recording of one trial, with a 3D view and one MoS plot per model.
 
     Every time-varying item is sent column-wise on two timelines: ``frame`` (the
@@ -128,6 +136,12 @@ def write_trial_recording(path: str | Path, *, rate_hz: float, first_frame: int,
         dropped, so the plotted line bridges gaps.
     recording_id : str, optional
         Rerun recording id (e.g. the trial id); random if None.
+    force_plates_m : dict of str -> (ndarray (n_frames, 3), ndarray (n_frames, 3)), optional
+        Per plate, its centre of pressure (m; NaN where the plate is not loaded) and the ground
+        reaction force (N): the CoP is drawn as a point (``world/forceplates/<plate>/cop``),
+        the force as an arrow from it, GRF_M_PER_N long per newton (1 m per 1000 N;
+        ``world/forceplates/<plate>/grf``), nothing where the CoP is undefined; the vertical
+        force is plotted over time (``grf/<plate>``).
 
     Returns
     -------
@@ -156,12 +170,16 @@ def write_trial_recording(path: str | Path, *, rate_hz: float, first_frame: int,
     bos = bos_outline_m(markers) if callable(bos_outline_m) else bos_outline_m
     bos = checked_shape("bos_outline_m", bos, n, (-1, 3))
     platform = None if platform_m is None else checked_shape("platform_m", platform_m, n, (4, 3))
+    plates = {k: (checked_shape(f"force_plates_m[{k}] CoP", c, n, (3,)),
+                  checked_shape(f"force_plates_m[{k}] force", f, n, (3,)))
+              for k, (c, f) in (force_plates_m or {}).items()}
 
     frames = int(first_frame) + np.arange(n, dtype=np.int64)
     time_s = (frames - int(first_frame)) / float(rate_hz)
     index = time_columns(frames, time_s)
     models = [m for m in _models(coms, xcoms, mos) if m in mos]
-    with atomic_recording(path, application_id=APPLICATION_ID, blueprint=_blueprint(models),
+    with atomic_recording(path, application_id=APPLICATION_ID,
+                          blueprint=_blueprint(models, bool(plates)),
                           recording_id=recording_id) as rec:
         _log_world(rec, index, labels, markers, sticks)
         rec.log("world/bos", rr.LineStrips3D.from_fields(colors=(80, 160, 255), radii=LINE_RADIUS_M),
@@ -173,4 +191,22 @@ def write_trial_recording(path: str | Path, *, rate_hz: float, first_frame: int,
                     static=True, strict=True)
             send_strips(rec, "world/platform", index, _platform_outline(platform))
         _log_models(rec, index, frames, time_s, coms, xcoms, _bos_height(bos), mos)
+        _log_plates(rec, index, frames, time_s, plates)
     return Path(path)
+
+
+def _log_plates(rec, index, frames, time_s, plates: Mapping[str, tuple]) -> None:
+    for name, (cop, force) in plates.items():
+        ent = f"world/forceplates/{entity_part(name)}"
+        rec.log(f"{ent}/cop", rr.Points3D.from_fields(labels=[f"CoP {name}"], radii=0.012,
+                                                      colors=PLATE_COLOR, show_labels=False),
+                static=True, strict=True)
+        send_points(rec, f"{ent}/cop", index, cop)
+        rec.log(f"{ent}/grf", rr.Arrows3D.from_fields(labels=[f"GRF {name} (1 m = 1000 N)"],
+                                                      radii=0.006, colors=PLATE_COLOR,
+                                                      show_labels=False),
+                static=True, strict=True)
+        send_arrows(rec, f"{ent}/grf", index, cop, force * GRF_M_PER_N)
+        rec.log(f"grf/{entity_part(name)}", rr.SeriesLines.from_fields(
+            colors=[PLATE_COLOR], names=[f"Fz {name}"], widths=[2.0]), static=True, strict=True)
+        send_scalars(rec, f"grf/{entity_part(name)}", frames, time_s, force[:, 2])
