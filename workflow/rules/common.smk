@@ -57,6 +57,9 @@ def report_inputs():
           if config["fsr"]["enabled"] else []),
         *([f"{RESULTS}/lateral/mos.csv"] if config["fsr"]["enabled"] and HAS_PERTURBATIONS else []),
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
+        # the force-plate panels (none where no trial has plates)
+        *expand(f"{RESULTS}/study1/participants/{{participant}}/forceplates.parquet",
+                participant=PARTICIPANTS),
     ]
 
 

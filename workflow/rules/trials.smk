@@ -43,6 +43,8 @@ rule aggregate_study1:
                           category="Quality control"),
         mos_peak=report(f"{RESULTS}/study1/mos_peak_summary.csv", caption="../report/mos_peak_summary.rst",
                         category="Study 1"),
+        mos=report(f"{RESULTS}/study1/mos_summary.csv", caption="../report/mos_summary.rst",
+                   category="Study 1"),
     conda:
         "../envs/stabmargin.yaml"
     log:

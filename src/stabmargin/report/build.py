@@ -22,6 +22,7 @@ from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.io.tables import write_text_atomic
 from stabmargin.config import config_hash
 from stabmargin.fsr.rules import omega0_per_s
+from stabmargin.report.plates import plate_panels
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 PINNED = ["numpy", "scipy", "pandas", "pyarrow", "ezc3d", "casadi", "pingouin", "rerun-sdk",
@@ -42,7 +43,13 @@ ARTEFACTS = {
     "study1/figure_4_2.svg": ("study1", "Figure 4.2 — MoS_peak per model and direction",
                               "Mean ± SE across participants; brackets: Bonferroni-significant pairs."),
     "study1/mos_peak_summary.csv": ("study1", "MoS_peak per model and direction",
-                                    "Mean (SD) over trials of MoS_peak (m), each definition named."),
+                                    "Mean (SD) over trials of MoS_peak (m), each definition named, "
+                                    "and of MoS_hull (m) at the same instant: the signed distance "
+                                    "of the xCoM to the convex hull of the feet in contact."),
+    "study1/mos_summary.csv": ("study1", "Whole-trial minima of the margins",
+                               "Mean over trials of each trial's minimum MoS along AP, along ML, "
+                               "and of MoS_hull (m; negative: the xCoM outside the BoS), per "
+                               "condition, direction, magnitude and model."),
     "fsr/fsr_points.csv": ("study2", "Feasible stability regions beside Hof's",
                            "Every FSR point: boundary ċ/ω0 (m, negative = rightward) and Hof's, solver status, "
                            "iterations, objective, constraint violation, wall time, starts; failed points are "
@@ -363,6 +370,8 @@ def _collect(results: Path, out: Path) -> dict[str, list[Item]]:
             item.html = table.to_html(index=False, na_rep="–", classes="data",
                                                  float_format=lambda v: f"{v:.4g}")
         sections[section].append(item)
+    sections["plates"] = [Item(p["title"], p["caption"], "figure", p["src"], exports=p["exports"])
+                          for p in plate_panels(results, out)]
     return sections
 
 
