@@ -163,7 +163,8 @@ def plate_contact(feet_m: dict[str, np.ndarray], marker_contact: dict[str, np.nd
     """
     loaded = np.asarray(plate_loaded, bool)
     n, n_plates = loaded.shape
-    corners = np.broadcast_to(np.asarray(plate_corners_m, float)[..., :2], (n, n_plates, 4, 2))
+    corners = np.asarray(plate_corners_m, float)[..., :2]
+    corners = corners[None] if corners.ndim == 3 else corners   # fixed plates: one outline
     on, touches = {}, {}
     for side, foot in feet_m.items():
         seen = np.isfinite(foot).all(axis=-1)                                  # (n, k)
