@@ -4,6 +4,8 @@ All functions work on arrays of shape (n_frames, ...) with NaN marking missing s
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import pandas as pd
 from scipy import interpolate, signal
@@ -72,6 +74,7 @@ def fill_gaps(points: np.ndarray, max_gap_frames: int) -> tuple[np.ndarray, np.n
     return filled, filled_mask
 
 
+@lru_cache(maxsize=32)  # a trial filters markers, platform and plates with few designs
 def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
                              correct_double_pass: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Coefficients of the single pass of a zero-lag Butterworth low-pass of total ``order``.
@@ -79,7 +82,7 @@ def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
     The zero-lag filter runs a design of order ``order // 2`` forward and backward. Without the
     correction its −3 dB point of one pass is at the cut-off, so the double pass has gain 0.5
     there (Visual3D and the thesis); with Winter's correction (tan(π fc / fs) / C) the double
-    pass has gain 1/√2 at the cut-off.
+    pass has gain 1/√2 at the cut-off. The arrays are cached and read-only.
     """
     if order % 2:
         raise ValueError(f"zero-lag filter order must be even, got {order}")
@@ -90,7 +93,9 @@ def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
     if not 0 < design_hz < rate_hz / 2:
         raise ValueError(f"cut-off {cutoff_hz:g} Hz is not below the Nyquist frequency "
                          f"{rate_hz / 2:g} Hz (half the sampling rate of {rate_hz:g} Hz)")
-    return signal.butter(order // 2, design_hz, btype="low", fs=rate_hz)
+    b, a = signal.butter(order // 2, design_hz, btype="low", fs=rate_hz)
+    b.flags.writeable = a.flags.writeable = False  # shared by every caller (cached)
+    return b, a
 
 
 def lowpass(data: np.ndarray, cutoff_hz: float, rate_hz: float, order: int = 4,
