@@ -153,11 +153,11 @@ def test_an_unreadable_file_is_a_marker_error_naming_it(tmp_path):
 
 def test_the_methods_text_states_the_baseline_and_contact_choices():
     from stabmargin.config import validate_config
-    from stabmargin.report.build import _force_plate_methods
+    from stabmargin.report.plates import force_plate_methods
 
     cfg = validate_config({})["force_plates"]
-    text = _force_plate_methods(cfg)
+    text = force_plate_methods(cfg)
     assert "FORCE_PLATFORM:ZERO" in text and "was subtracted first" in text
     assert "the plate decided that foot's contact" in text
-    off = _force_plate_methods({**cfg, "remove_zero_offset": False, "contact_from_plates": False})
+    off = force_plate_methods({**cfg, "remove_zero_offset": False, "contact_from_plates": False})
     assert "No baseline" in off and "from the markers only" in off

@@ -1,7 +1,7 @@
-"""Force-plate panels of the report: the vertical ground reaction force and the centre of
-pressure of every plate over each trial's time, from the ``forceplates`` tables ``process``
-wrote. Only trials with plates get a panel; a run without plates (the simulated cohort) gets
-none, and no section.
+"""Force plates in the report: the methods paragraph, and panels of the vertical ground reaction
+force and the centre of pressure of every plate over each trial's time, from the ``forceplates``
+tables ``process`` wrote. Only trials with plates get a panel; a run without plates (the
+simulated cohort) gets none, and no section.
 """
 from __future__ import annotations
 
@@ -87,3 +87,34 @@ def plate_panels(results: Path, out: Path) -> list[dict]:
                             "CoP threshold."),
                 "src": exports[0][1], "exports": exports})
     return items
+
+
+def force_plate_methods(fp: dict) -> str:
+    """The methods paragraph on the force plates (``force_plates`` section)."""
+    if not fp["enabled"]:
+        return "Force plates were not read."
+    moving = (f"Plates were taken to ride on the platform: the inertia of their top "
+              f"({fp['top_mass_kg']:g} kg, centre of mass {fp['top_com_below_surface_m']:g} m below "
+              "the surface) times the platform acceleration from its markers was subtracted from "
+              "force and moment before the CoP (an approximation: rigid top, no platform rotation), "
+              "and their surface centres moved with the platform."
+              if fp["move_with_platform"] else "Plates were taken as fixed to the lab floor.")
+    zero = ("Each plate channel's mean over the frames the file states the plates unloaded in "
+            "(FORCE_PLATFORM:ZERO) was subtracted first, where the file gave such a range (the QC "
+            "table says where it did)." if fp["remove_zero_offset"] else
+            "No baseline (FORCE_PLATFORM:ZERO) was subtracted.")
+    contact = (" Where a plate lay under one foot only (no BoS marker of the other foot over it), "
+               "the plate decided that foot's contact instead of the markers: a foot wholly over "
+               f"the plate was in contact while the plate carried at least {fp['cop_threshold_n']:g} "
+               "N, a foot across its edge while it was loaded; with both feet over one plate, or "
+               "none, the marker rule decided." if fp["contact_from_plates"] else
+               " Foot contact was decided from the markers only.")
+    return ("Force plates (where a file has them): forces and moments were computed from "
+            "the analog channels with the file's FORCE_PLATFORM calibration (ezc3d's conventions). "
+            f"{zero} They were converted to SI units "
+            "and the lab frame, low-pass filtered with a "
+            f"{fp['filter_order']}th-order zero-lag Butterworth filter at {fp['cutoff_hz']:g} Hz at "
+            "the analog rate (below half the marker rate, so that the decimation does not alias) "
+            "and sampled at the analog sample synchronous with each marker frame. " + moving +
+            " The centre of pressure was (−M_y/F_z, M_x/F_z) from the surface centre, undefined "
+            f"below {fp['cop_threshold_n']:g} N of vertical force." + contact)
