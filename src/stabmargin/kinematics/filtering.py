@@ -26,21 +26,27 @@ def find_runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
 
 
-def gap_table(points: np.ndarray, labels: list[str], first_frame: int = 1) -> pd.DataFrame:
+def gap_table(points: np.ndarray, labels: list[str], first_frame: int = 1,
+              max_gap_frames: int | None = None) -> pd.DataFrame:
     """One row per gap of each marker: marker, start_frame, end_frame (inclusive), n_frames,
-    and whether the gap touches the start or the end of the trial (cannot be interpolated)."""
+    and whether the gap touches the start or the end of the trial (cannot be interpolated);
+    with ``max_gap_frames``, also ``filled`` (an interior gap that short is filled)."""
     n = points.shape[0]
     missing = np.isnan(points).any(axis=-1)
     runs = [(j, start, stop) for j in np.flatnonzero(missing.any(axis=0))
             for start, stop in find_runs(missing[:, j])]
     j, start, stop = (np.array(v, dtype=np.int64) for v in zip(*runs)) if runs else (
         np.zeros(0, np.int64),) * 3
+    at_edge = (start == 0) | (stop == n)
     # fixed dtypes, so that a trial without gaps concatenates cleanly with the others; built
     # column-wise (a DataFrame of row dicts and astype cost more than the rest of the table)
-    return pd.DataFrame({"marker": pd.Series(np.asarray(labels, dtype=object)[j] if runs else [],
-                                             dtype=object).astype(str),
-                         "start_frame": first_frame + start, "end_frame": first_frame + stop - 1,
-                         "n_frames": stop - start, "at_edge": (start == 0) | (stop == n)})
+    columns = {"marker": pd.Series(np.asarray(labels, dtype=object)[j] if runs else [],
+                                   dtype="str"),
+               "start_frame": first_frame + start, "end_frame": first_frame + stop - 1,
+               "n_frames": stop - start, "at_edge": at_edge}
+    if max_gap_frames is not None:
+        columns["filled"] = ~at_edge & (stop - start <= max_gap_frames)
+    return pd.DataFrame(columns)
 
 
 def fill_gaps(points: np.ndarray, max_gap_frames: int) -> tuple[np.ndarray, np.ndarray]:

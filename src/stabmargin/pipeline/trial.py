@@ -88,10 +88,9 @@ class Kinematics:
 
 def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, pd.DataFrame, int, int]:
     """Gap table, gap filling and low-pass filtering of every marker of a trial."""
-    gaps = gap_table(data.points_m, data.labels, data.first_frame)
     max_gap = int(round(settings.max_gap_s * data.rate_hz))
+    gaps = gap_table(data.points_m, data.labels, data.first_frame, max_gap)
     filled, filled_mask = fill_gaps(data.points_m, max_gap)
-    gaps["filled"] = (~gaps["at_edge"]) & (gaps["n_frames"] <= max_gap)
     try:
         smooth, dropped = lowpass(filled, settings.cutoff_hz, data.rate_hz, settings.filter_order,
                                   settings.correct_double_pass)
