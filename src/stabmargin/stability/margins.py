@@ -112,17 +112,23 @@ def _hull_all_frames(points_m: np.ndarray, out: np.ndarray) -> np.ndarray:
     cur = start.copy()
     index = np.arange(p)
     for step in range(p):
+        if not active.any():
+            break
         order[:, step] = cur
         cx, cy = xv[rows, cur], yv[rows, cur]
         dx, dy = xv - cx[:, None], yv - cy[:, None]                 # (n, p) from cur
+        d2 = dx ** 2 + dy ** 2
         others = valid & (index[None, :] != cur[:, None])
         nxt = np.argmax(others, axis=1)
+        nx, ny, n2 = dx[rows, nxt], dy[rows, nxt], d2[rows, nxt]   # the candidate's offset
         for k in range(p):
-            cr = dx[rows, nxt] * dy[:, k] - dy[rows, nxt] * dx[:, k]
-            farther = dx[:, k] ** 2 + dy[:, k] ** 2 > dx[rows, nxt] ** 2 + dy[rows, nxt] ** 2
-            nxt = np.where(others[:, k] & ((cr < 0) | ((cr == 0) & farther)), k, nxt)
+            cr = nx * dy[:, k] - ny * dx[:, k]
+            better = others[:, k] & ((cr < 0) | ((cr == 0) & (d2[:, k] > n2)))
+            nxt = np.where(better, k, nxt)
+            nx, ny, n2 = (np.where(better, dx[:, k], nx), np.where(better, dy[:, k], ny),
+                          np.where(better, d2[:, k], n2))
         # a point other than the edge's ends within rounding of its line: Qhull decides
-        cr = dx[rows, nxt][:, None] * dy - dy[rows, nxt][:, None] * dx
+        cr = nx[:, None] * dy - ny[:, None] * dx
         close = (np.abs(cr) <= tol[:, None]) & others & (index[None, :] != nxt[:, None])
         active &= ~close.any(axis=1)
         closing = active & (nxt == start)
