@@ -161,3 +161,42 @@ def test_the_methods_text_states_the_baseline_and_contact_choices():
     assert "the plate decided that foot's contact" in text
     off = force_plate_methods({**cfg, "remove_zero_offset": False, "contact_from_plates": False})
     assert "No baseline" in off and "from the markers only" in off
+
+
+def test_a_type3_plate_goes_through_ezc3d_and_loses_its_baseline(tmp_path):
+    """A Kistler-type plate (8 channels: fx12, fx34, fy14, fy23, fz1-fz4): ezc3d's module computes
+    it on the same read; the ZERO baseline is removed from its forces (linear in the channels)."""
+    n_frames, k = 100, 10
+    load = np.array([10.0, 20.0, -5.0, -15.0, 150.0, 200.0, 180.0, 170.0])
+    offset = np.array([1.0, -2.0, 3.0, 0.5, 4.0, -6.0, 2.0, 5.0])
+    samples = np.tile(load[:, None], (1, n_frames * k))
+    samples[:, :10 * k] = 0.0
+    samples += offset[:, None]
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [100.0]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = ["M"]
+    c3d["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
+    c3d["parameters"]["ANALOG"]["RATE"]["value"] = [100.0 * k]
+    c3d["parameters"]["ANALOG"]["LABELS"]["value"] = [f"C{i}" for i in range(8)]
+    c3d["parameters"]["ANALOG"]["UNITS"]["value"] = ["N"] * 8
+    c3d["data"]["points"] = np.ones((4, 1, n_frames))
+    c3d["data"]["analogs"] = samples[None]
+    fp = c3d["parameters"]["FORCE_PLATFORM"]
+    fp["USED"]["value"] = np.array([1])
+    fp["TYPE"]["value"] = np.array([3])
+    fp["ZERO"]["value"] = np.array([1, 10])
+    fp["CHANNEL"]["value"] = np.arange(1, 9)[:, None]
+    fp["CORNERS"]["value"] = np.array([[250, -250, 0], [-250, -250, 0], [-250, 250, 0],
+                                       [250, 250, 0]], float).T[:, :, None]
+    fp["ORIGIN"]["value"] = np.array([[120.0], [200.0], [45.0]])
+    path = tmp_path / "t3.c3d"
+    c3d.write(str(path))
+    raw = read_force_plates(path, remove_zero_offset=False)
+    ref = ezc3d.c3d(str(path), extract_forceplat_data=True)["data"]["platform"][0]
+    np.testing.assert_allclose(raw.forces_n[:, 0], ref["force"].T, atol=1e-9)
+    fixed = read_force_plates(path)
+    assert fixed.zero_frames == (1, 10)
+    np.testing.assert_allclose(fixed.forces_n[:100, 0], 0.0, atol=1e-9)
+    # the plate's own axes are lab x, −y, −z (corners as above): F_z(lab) = −(sum of fz channels)
+    np.testing.assert_allclose(fixed.forces_n[100:, 0, 2], -load[4:].sum(), atol=1e-9)
+    np.testing.assert_allclose(fixed.forces_n[100:, 0, 0], load[0] + load[1], atol=1e-9)
