@@ -4,6 +4,8 @@ All functions work on arrays of shape (n_frames, ...) with NaN marking missing s
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import pandas as pd
 from scipy import interpolate, signal
@@ -24,21 +26,27 @@ def find_runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
 
 
-def gap_table(points: np.ndarray, labels: list[str], first_frame: int = 1) -> pd.DataFrame:
+def gap_table(points: np.ndarray, labels: list[str], first_frame: int = 1,
+              max_gap_frames: int | None = None) -> pd.DataFrame:
     """One row per gap of each marker: marker, start_frame, end_frame (inclusive), n_frames,
-    and whether the gap touches the start or the end of the trial (cannot be interpolated)."""
-    rows = []
+    and whether the gap touches the start or the end of the trial (cannot be interpolated);
+    with ``max_gap_frames``, also ``filled`` (an interior gap that short is filled)."""
     n = points.shape[0]
     missing = np.isnan(points).any(axis=-1)
-    for j, label in enumerate(labels):
-        for start, stop in find_runs(missing[:, j]):
-            rows.append({"marker": label, "start_frame": first_frame + start,
-                         "end_frame": first_frame + stop - 1, "n_frames": stop - start,
-                         "at_edge": start == 0 or stop == n})
-    table = pd.DataFrame(rows, columns=["marker", "start_frame", "end_frame", "n_frames", "at_edge"])
-    # fixed dtypes, so that a trial without gaps concatenates cleanly with the others
-    return table.astype({"marker": str, "start_frame": "int64", "end_frame": "int64",
-                         "n_frames": "int64", "at_edge": bool})
+    runs = [(j, start, stop) for j in np.flatnonzero(missing.any(axis=0))
+            for start, stop in find_runs(missing[:, j])]
+    j, start, stop = (np.array(v, dtype=np.int64) for v in zip(*runs)) if runs else (
+        np.zeros(0, np.int64),) * 3
+    at_edge = (start == 0) | (stop == n)
+    # fixed dtypes, so that a trial without gaps concatenates cleanly with the others; built
+    # column-wise (a DataFrame of row dicts and astype cost more than the rest of the table)
+    columns = {"marker": pd.Series(np.asarray(labels, dtype=object)[j] if runs else [],
+                                   dtype="str"),
+               "start_frame": first_frame + start, "end_frame": first_frame + stop - 1,
+               "n_frames": stop - start, "at_edge": at_edge}
+    if max_gap_frames is not None:
+        columns["filled"] = ~at_edge & (stop - start <= max_gap_frames)
+    return pd.DataFrame(columns)
 
 
 def fill_gaps(points: np.ndarray, max_gap_frames: int) -> tuple[np.ndarray, np.ndarray]:
@@ -72,6 +80,7 @@ def fill_gaps(points: np.ndarray, max_gap_frames: int) -> tuple[np.ndarray, np.n
     return filled, filled_mask
 
 
+@lru_cache(maxsize=32)  # a trial filters markers, platform and plates with few designs
 def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
                              correct_double_pass: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Coefficients of the single pass of a zero-lag Butterworth low-pass of total ``order``.
@@ -79,7 +88,7 @@ def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
     The zero-lag filter runs a design of order ``order // 2`` forward and backward. Without the
     correction its −3 dB point of one pass is at the cut-off, so the double pass has gain 0.5
     there (Visual3D and the thesis); with Winter's correction (tan(π fc / fs) / C) the double
-    pass has gain 1/√2 at the cut-off.
+    pass has gain 1/√2 at the cut-off. The arrays are cached and read-only.
     """
     if order % 2:
         raise ValueError(f"zero-lag filter order must be even, got {order}")
@@ -90,7 +99,9 @@ def butterworth_coefficients(cutoff_hz: float, rate_hz: float, order: int = 4,
     if not 0 < design_hz < rate_hz / 2:
         raise ValueError(f"cut-off {cutoff_hz:g} Hz is not below the Nyquist frequency "
                          f"{rate_hz / 2:g} Hz (half the sampling rate of {rate_hz:g} Hz)")
-    return signal.butter(order // 2, design_hz, btype="low", fs=rate_hz)
+    b, a = signal.butter(order // 2, design_hz, btype="low", fs=rate_hz)
+    b.flags.writeable = a.flags.writeable = False  # shared by every caller (cached)
+    return b, a
 
 
 def lowpass(data: np.ndarray, cutoff_hz: float, rate_hz: float, order: int = 4,

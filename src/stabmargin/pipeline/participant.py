@@ -9,14 +9,15 @@ import pandas as pd
 
 from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.io.tables import project_relative, write_all_or_nothing
-from stabmargin.io.c3d import C3DReadError, read_c3d
+from stabmargin.io.c3d import C3DReadError
+from stabmargin.io.forceplates import ForcePlateReadError, read_trial
 from stabmargin.io.labels import LabelRules
 from stabmargin.markers import MarkerData
 from stabmargin.kinematics.landmarks import MarkerSet, MarkerSetError, calibrate_clusters
-from stabmargin.pipeline.forceplates import empty_table, plates_table, read_plates
+from stabmargin.pipeline.forceplates import empty_table, plates_table
 from stabmargin.pipeline.points import points_table
 from stabmargin.pipeline.subject import subject_measurements
-from stabmargin.pipeline.support import hull_summary
+from stabmargin.pipeline.support import hull_summary, plates_decide_contact
 from stabmargin.pipeline.trial import (TrialSettings, kinematics, model_series,
                                        perturbation_outcomes, timeseries_table,
                                        trochanteric_height)
@@ -42,18 +43,26 @@ class Setup:
 
 
 def read_all(trials: pd.DataFrame, axis_map: dict, markers: list[str] | None = None,
-             labels: LabelRules | None = None) -> dict[str, MarkerData]:
-    """Read every trial's C3D file (only ``markers``, if given, by the label rules ``labels``);
-    raise one error naming every unreadable file."""
-    data, problems = {}, []
+             labels: LabelRules | None = None, plates: dict | None = None
+             ) -> tuple[dict[str, MarkerData], dict]:
+    """Read every trial's C3D file once: its markers (only ``markers``, if given, by the label
+    rules ``labels``) and, by the ``force_plates`` section ``plates``, its force plates (None
+    for static trials, and for all when the section is off or not given); raise one error
+    naming every unreadable file."""
+    data, found, problems = {}, {}, []
     for row in trials.itertuples():
+        wanted = bool(plates and plates["enabled"] and row.condition != "static")
         try:
-            data[row.trial] = read_c3d(row.path, axis_map, markers=markers, labels=labels)
+            data[row.trial], found[row.trial] = read_trial(
+                row.path, axis_map, markers, labels, wanted,
+                bool(plates and plates["remove_zero_offset"]))
+        except ForcePlateReadError as exc:
+            problems.append(f"{exc} (set force_plates.enabled: false to skip the plates)")
         except C3DReadError as exc:
             problems.append(str(exc))
     if problems:
         raise TrialInputError("\n".join(problems))
-    return data
+    return data, found
 
 
 def summary_rows(series: dict, rate_hz: float) -> dict[str, dict]:
@@ -91,11 +100,9 @@ def prepare_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     setup = Setup.from_config(cfg)
     pid = participant["participant"]
     trials = trials[trials["include"]]
-    data = read_all(trials, setup.axis_map, setup.markerset.referenced_markers(), setup.labels)
+    data, plates = read_all(trials, setup.axis_map, setup.markerset.referenced_markers(),
+                            setup.labels, cfg["force_plates"])
     subject, subject_qc = subject_measurements(participant, trials, data)
-    plates, problems = read_plates(trials, setup.axis_map, cfg["force_plates"])
-    if problems:
-        raise TrialInputError("\n".join(problems))
     calibration = {}
     if setup.markerset.cluster_definitions():
         static = trials[trials["condition"] == "static"]
@@ -154,17 +161,19 @@ def process_participant(cfg: dict, participant: pd.Series, trials: pd.DataFrame)
     for row in trials.itertuples():
         if row.condition == "static":
             continue
-        _one_trial(setup, kins[row.trial], row, troch, tables, part.leg_length_m)
-        tables["qc"][-1] = tables["qc"][-1].assign(
-            **{f"subject_{k}": v for k, v in part.subject_qc.items()},
-            omega0_length=("leg_length_m (participant sheet)" if np.isfinite(part.leg_length_m)
-                           else "leg_factor x trochanteric height"))
-        tables["points"].append(points_table(row.trial, kins[row.trial], setup.markerset))
-        kin = kins[row.trial]  # force plates: their rows, and their QC columns on the QC row
+        kin = kins[row.trial]  # force plates: their rows, the contact they decide, QC columns
         plates, plate_qc = plates_table(row.trial, part.plates.get(row.trial), kin.data.first_frame,
                                         kin.data.n_frames, cfg["force_plates"], kin.platform_m)
+        kin.contact, contact_counts = plates_decide_contact(
+            kin.feet_m, kin.contact, part.plates.get(row.trial), plates, cfg["force_plates"],
+            kin.platform_m)
+        _one_trial(setup, kin, row, troch, tables, part.leg_length_m)
+        tables["points"].append(points_table(row.trial, kin, setup.markerset))
         tables["forceplates"].append(plates)
-        tables["qc"][-1] = tables["qc"][-1].assign(**plate_qc)
+        tables["qc"][-1] = tables["qc"][-1].assign(
+            **plate_qc, **contact_counts, **{f"subject_{k}": v for k, v in part.subject_qc.items()},
+            omega0_length=("leg_length_m (participant sheet)" if np.isfinite(part.leg_length_m)
+                           else "leg_factor x trochanteric height"))
     meta = {"participant": pid, "trochanteric_height_m": troch,
             "trochanteric_height_source": troch_source, **setup.settings.columns(),
             "cfg_markerset": setup.markerset.name, "cfg_segment_model": setup.model.name}

@@ -99,10 +99,9 @@ class Kinematics:
 
 def preprocess(data: MarkerData, settings: TrialSettings) -> tuple[MarkerData, pd.DataFrame, int, int]:
     """Gap table, gap filling and low-pass filtering of every marker of a trial."""
-    gaps = gap_table(data.points_m, data.labels, data.first_frame)
     max_gap = int(round(settings.max_gap_s * data.rate_hz))
+    gaps = gap_table(data.points_m, data.labels, data.first_frame, max_gap)
     filled, filled_mask = fill_gaps(data.points_m, max_gap)
-    gaps["filled"] = (~gaps["at_edge"]) & (gaps["n_frames"] <= max_gap)
     try:
         smooth, dropped = lowpass(filled, settings.cutoff_hz, data.rate_hz, settings.filter_order,
                                   settings.correct_double_pass)
@@ -218,7 +217,7 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
     rate = kin.data.rate_hz
     seg = segment_coms(model, kin.resolver)
     feet = contact_points(kin.feet_m, kin.contact)
-    hull = st.bos_convex_hull(feet)
+    edges = st.hull_edges(st.bos_convex_hull(feet))  # one BoS polygon, every model's xCoM
     lengths = ((leg_length_m, leg_length_m) if leg_length_m is not None and np.isfinite(leg_length_m)
                else (settings.leg_factor_ap * troch_height_m, settings.leg_factor_ml * troch_height_m))
     omega = {ax: st.eigenfrequency(length, settings.gravity_m_s2) for ax, length in enumerate(lengths)}
@@ -236,7 +235,7 @@ def model_series(kin: Kinematics, model: SegmentModel, settings: TrialSettings,
             series[f"mos_{name}"] = st.margin_of_stability(xcom, *bounds[ax])
             series[f"xcom_rel_{name}"] = xcom - 0.5 * (bounds[ax][0] + bounds[ax][1])
         series["mos_hull"] = st.mos_hull(np.column_stack([series["xcom_ap"], series["xcom_ml"]]),
-                                         hull)
+                                         edges=edges)
         out[variant] = series
     out["_bos"] = {f"bos_{st.AXIS_NAMES[ax]}_{k}_m": b for ax in (0, 1)
                    for k, b in zip(("min", "max"), bounds[ax])}

@@ -22,6 +22,7 @@ from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.io.tables import write_text_atomic
 from stabmargin.config import config_hash
 from stabmargin.fsr.rules import omega0_per_s
+from stabmargin.report.plates import force_plate_methods, plate_panels
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 PINNED = ["numpy", "scipy", "pandas", "pyarrow", "ezc3d", "casadi", "pingouin", "rerun-sdk",
@@ -42,7 +43,13 @@ ARTEFACTS = {
     "study1/figure_4_2.svg": ("study1", "Figure 4.2 — MoS_peak per model and direction",
                               "Mean ± SE across participants; brackets: Bonferroni-significant pairs."),
     "study1/mos_peak_summary.csv": ("study1", "MoS_peak per model and direction",
-                                    "Mean (SD) over trials of MoS_peak (m), each definition named."),
+                                    "Mean (SD) over trials of MoS_peak (m), each definition named, "
+                                    "and of MoS_hull (m) at the same instant: the signed distance "
+                                    "of the xCoM to the convex hull of the feet in contact."),
+    "study1/mos_summary.csv": ("study1", "Whole-trial minima of the margins",
+                               "Mean over trials of each trial's minimum MoS along AP, along ML, "
+                               "and of MoS_hull (m; negative: the xCoM outside the BoS), per "
+                               "condition, direction, magnitude and model."),
     "fsr/fsr_points.csv": ("study2", "Feasible stability regions beside Hof's",
                            "Every FSR point: boundary ċ/ω0 (m, negative = rightward) and Hof's, solver status, "
                            "iterations, objective, constraint violation, wall time, starts; failed points are "
@@ -94,26 +101,6 @@ class Item:
     src: str                       # path relative to the report folder
     html: str = ""
     exports: list[tuple[str, str]] = field(default_factory=list)
-
-
-def _force_plate_methods(fp: dict) -> str:
-    """The methods paragraph on the force plates (``force_plates`` section)."""
-    if not fp["enabled"]:
-        return "Force plates were not read."
-    moving = (f"Plates were taken to ride on the platform: the inertia of their top "
-              f"({fp['top_mass_kg']:g} kg, centre of mass {fp['top_com_below_surface_m']:g} m below "
-              "the surface) times the platform acceleration from its markers was subtracted from "
-              "force and moment before the CoP (an approximation: rigid top, no platform rotation), "
-              "and their surface centres moved with the platform."
-              if fp["move_with_platform"] else "Plates were taken as fixed to the lab floor.")
-    return ("Force plates (where a file has them): forces and moments were computed by ezc3d from "
-            "the analog channels with the file's FORCE_PLATFORM calibration, converted to SI units "
-            "and the lab frame, low-pass filtered with a "
-            f"{fp['filter_order']}th-order zero-lag Butterworth filter at {fp['cutoff_hz']:g} Hz at "
-            "the analog rate (below half the marker rate, so that the decimation does not alias) "
-            "and sampled at the analog sample synchronous with each marker frame. " + moving +
-            " The centre of pressure was (−M_y/F_z, M_x/F_z) from the surface centre, undefined "
-            f"below {fp['cop_threshold_n']:g} N of vertical force.")
 
 
 def _plugin_gait_methods(model: SegmentModel) -> str | None:
@@ -205,7 +192,7 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
         "to the 3 or more markers seen, a translation-only estimate (the cluster at the layout's "
         "orientation) from 1 or 2, and missing from none (frames counted in the QC table); the "
         "point was then filtered as the markers were.",
-        _force_plate_methods(cfg["force_plates"]),
+        force_plate_methods(cfg["force_plates"]),
         f"Perturbation onset: the platform was taken to move once its speed exceeded "
         f"{sta['onset_threshold_m_s']:g} m/s, and the onset was the zero crossing of a line fitted to its "
         f"speed between {sta['onset_fit_fractions'][0]:g} and {sta['onset_fit_fractions'][1]:g} of the "
@@ -400,6 +387,8 @@ def _collect(results: Path, out: Path) -> dict[str, list[Item]]:
             item.html = table.to_html(index=False, na_rep="–", classes="data",
                                                  float_format=lambda v: f"{v:.4g}")
         sections[section].append(item)
+    sections["plates"] = [Item(p["title"], p["caption"], "figure", p["src"], exports=p["exports"])
+                          for p in plate_panels(results, out)]
     return sections
 
 

@@ -72,18 +72,76 @@ def bos_convex_hull(points_m: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n_frames, p, 3)
-        Hull vertices counter-clockwise seen from above (x-y plane), in their
-        measured 3D positions, padded with NaN rows. Frames with fewer than three
-        valid points are all NaN.
+        Hull vertices counter-clockwise seen from above (x-y plane), from the point with the
+        smallest x (then y), in their measured 3D positions, padded with NaN rows. Frames with
+        fewer than three valid points are all NaN; collinear points give the two ends.
     """
     points_m = np.asarray(points_m, float)
     out = np.full_like(points_m, np.nan)
-    for f, frame in enumerate(points_m):  # per frame: p is small, n is the long axis
+    done = _hull_all_frames(points_m, out)
+    for f in np.flatnonzero(~done):  # degenerate frames (near-collinear, repeated points)
+        frame = points_m[f]
         pts = frame[np.isfinite(frame).all(axis=1)]
         if len(pts) >= 3:
             hull = pts[_hull_2d(pts[:, :2])]
             out[f, :len(hull)] = hull
     return out
+
+
+def _hull_all_frames(points_m: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """Convex hulls of every frame at once (p is small, n long) by gift wrapping: from the
+    lexicographically smallest point, the next vertex is the point with no other point to the
+    right of the edge towards it (the farthest of collinear ones), until the walk is back.
+    Fills ``out`` for the frames it solves and returns them (n,) bool; frames with fewer than
+    three valid points count as solved (left NaN); degenerate ones (a point within rounding
+    of a hull edge's line, repeated points) are left to the caller."""
+    n, p = points_m.shape[:2]
+    valid = np.isfinite(points_m).all(axis=-1)
+    x = np.where(valid, points_m[..., 0], np.inf)
+    y = np.where(valid, points_m[..., 1], np.inf)
+    n_valid = valid.sum(axis=1)
+    rows = np.arange(n)
+    start = np.lexsort((y, x), axis=-1)[:, 0] if p else np.zeros(n, int)
+    xv, yv = np.where(valid, x, 0.0), np.where(valid, y, 0.0)
+    tol = 1e-12 * (np.maximum(np.abs(xv).max(axis=1, initial=0.0),
+                              np.abs(yv).max(axis=1, initial=0.0)) + 1.0) ** 2
+    active = n_valid >= 3
+    solved = ~active
+    order = np.zeros((n, p), int)
+    m = np.zeros(n, int)
+    cur = start.copy()
+    index = np.arange(p)
+    for step in range(p):
+        if not active.any():
+            break
+        order[:, step] = cur
+        cx, cy = xv[rows, cur], yv[rows, cur]
+        dx, dy = xv - cx[:, None], yv - cy[:, None]                 # (n, p) from cur
+        d2 = dx ** 2 + dy ** 2
+        others = valid & (index[None, :] != cur[:, None])
+        nxt = np.argmax(others, axis=1)
+        nx, ny, n2 = dx[rows, nxt], dy[rows, nxt], d2[rows, nxt]   # the candidate's offset
+        for k in range(p):
+            cr = nx * dy[:, k] - ny * dx[:, k]
+            better = others[:, k] & ((cr < 0) | ((cr == 0) & (d2[:, k] > n2)))
+            nxt = np.where(better, k, nxt)
+            nx, ny, n2 = (np.where(better, dx[:, k], nx), np.where(better, dy[:, k], ny),
+                          np.where(better, d2[:, k], n2))
+        # a point other than the edge's ends within rounding of its line: Qhull decides
+        cr = nx[:, None] * dy - ny[:, None] * dx
+        close = (np.abs(cr) <= tol[:, None]) & others & (index[None, :] != nxt[:, None])
+        active &= ~close.any(axis=1)
+        closing = active & (nxt == start)
+        m[closing] = step + 1
+        solved |= closing
+        active &= ~closing
+        cur = nxt
+    solved &= (m >= 3) | (n_valid < 3)
+    ok = solved & (n_valid >= 3)
+    for k in np.unique(m[ok]):
+        f = rows[ok & (m == k)]
+        out[f, :k] = points_m[f[:, None], order[f, :k]]
+    return solved
 
 
 def signed_distance_to_polygon(point_xy: np.ndarray, polygon_xy: np.ndarray) -> float:
@@ -124,7 +182,25 @@ def signed_distance_to_polygon(point_xy: np.ndarray, polygon_xy: np.ndarray) -> 
     return dist if inside else -dist
 
 
-def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray) -> np.ndarray:
+def hull_edges(hull_m: np.ndarray) -> dict[str, np.ndarray]:
+    """The edges of the BoS polygon of every frame (:func:`bos_convex_hull`'s output, shape
+    (n, p, 2 or 3)): ``a`` (n, p, 2) start vertices, ``ab`` (n, p, 2) edge vectors,
+    ``length2`` (n, p), ``valid`` (n, p) real edges, ``m`` (n,) vertex counts. Shared by the
+    MoS_hull of every model of a trial (their xCoMs differ, the BoS does not)."""
+    poly = np.asarray(hull_m, float)[..., :2]
+    p = poly.shape[1]
+    # bos_convex_hull puts each frame's m vertices first: edge i runs to vertex (i + 1) mod m
+    m = np.isfinite(poly).all(axis=-1).sum(axis=1)                          # (n,)
+    idx = np.arange(p)
+    nxt = np.where(idx[None, :] + 1 < m[:, None], idx[None, :] + 1, 0)
+    ab = np.take_along_axis(poly, nxt[..., None], axis=1) - poly
+    length2 = np.einsum("npi,npi->np", ab, ab)
+    return {"a": poly, "ab": ab, "length2": np.where(length2 > 0, length2, 1.0),
+            "valid": idx[None, :] < m[:, None], "m": m}
+
+
+def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray | None = None,
+             edges: dict[str, np.ndarray] | None = None) -> np.ndarray:
     """MoS_hull per frame: signed distance from the xCoM to the boundary of the BoS polygon.
 
     Parameters
@@ -133,6 +209,9 @@ def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray) -> np.ndarray:
         xCoM along x (AP) and y (ML), metres.
     hull_m : ndarray, shape (n, p, 2 or 3)
         BoS polygon per frame (:func:`bos_convex_hull`: vertices in order, NaN-padded), metres.
+    edges : dict, optional
+        :func:`hull_edges` of ``hull_m``, computed once for several xCoMs (then ``hull_m`` may
+        be omitted).
 
     Returns
     -------
@@ -141,26 +220,18 @@ def mos_hull(xcom_xy_m: np.ndarray, hull_m: np.ndarray) -> np.ndarray:
         xCoM or the polygon is missing or the polygon has fewer than three vertices (a BoS with
         no area, e.g. fewer than three contact markers seen).
     """
-    poly = np.asarray(hull_m, float)[..., :2]
+    e = edges if edges is not None else hull_edges(hull_m)
+    a, ab, valid = e["a"], e["ab"], e["valid"]
     pt = np.asarray(xcom_xy_m, float)
-    n, p = poly.shape[:2]
-    # bos_convex_hull puts each frame's m vertices first: edge i runs to vertex (i + 1) mod m
-    m = np.isfinite(poly).all(axis=-1).sum(axis=1)                          # (n,)
-    idx = np.arange(p)
-    valid = idx[None, :] < m[:, None]                                        # (n, p)
-    nxt = np.where(idx[None, :] + 1 < m[:, None], idx[None, :] + 1, 0)
-    a = poly
-    ab = np.take_along_axis(poly, nxt[..., None], axis=1) - a
     ap = pt[:, None, :] - a
-    length2 = np.einsum("npi,npi->np", ab, ab)
     with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.clip(np.einsum("npi,npi->np", ap, ab) / np.where(length2 > 0, length2, 1.0), 0, 1)
-        dist = np.linalg.norm(ap - t[..., None] * ab, axis=-1)
-        cross = ab[..., 0] * ap[..., 1] - ab[..., 1] * ap[..., 0]
+        t = np.clip(np.einsum("npi,npi->np", ap, ab) / e["length2"], 0, 1)
+        gap = ap - t[..., None] * ab
+        dist = np.sqrt(np.einsum("npi,npi->np", gap, gap))
+        cross = np.where(valid, ab[..., 0] * ap[..., 1] - ab[..., 1] * ap[..., 0], 0.0)
     dist = np.where(valid, dist, np.inf).min(axis=1)
     # inside a convex polygon the point is on the same side of every edge
-    inside = (np.where(valid, cross >= 0, True).all(axis=1)
-              | np.where(valid, cross <= 0, True).all(axis=1))
+    inside = (cross >= 0).all(axis=1) | (cross <= 0).all(axis=1)
     out = np.where(inside, dist, -dist)
-    out[(m < 3) | ~np.isfinite(pt).all(axis=1)] = np.nan
+    out[(e["m"] < 3) | ~np.isfinite(pt).all(axis=1)] = np.nan
     return out
