@@ -17,6 +17,7 @@ fsr:
     fsr.cbar_single: [1.0]
     fsr.cbar_perturbation: [0.75, 1.0]
     fsr.starts_per_point: 1
+    fsr.surface.step_s: 0.15   # the time-resolved FSR at 5 instants (P1, P2 among them)
   # The thesis' initial guess: a counterbalance (fBoS) trial of the cohort resampled to each mesh
   # (with seed 2018, P01 counterbalances in left_large_1). With one start per point it is the
   # only start, so the reduced run checks that this guess alone converges.

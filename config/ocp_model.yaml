@@ -177,3 +177,13 @@ fsr:
   continuous_interpolant: pchip
   workers: 2
   seed: 0
+  # Time-resolved FSR (beyond the thesis; workflow switch fsr.surface.enabled): the perturbation
+  # FSR at instants of the platform waveform from its onset to the end of the deceleration
+  # (every step_s, with the instants of P1 and P2 always among them), upper boundary at each c̄
+  # of cbar_perturbation. P1 and P2 are solved exactly as Pmid and Ppeak; every other instant
+  # belongs to the nearer of the two and is warm-started along t from its neighbour nearer it
+  # (one chain per anchor), with starts_per_point solves per point (both NLP structures
+  # counted, as fsr.starts_per_point; the first is the previous instant's solution).
+  surface:
+    step_s: 0.05
+    starts_per_point: 2

@@ -77,6 +77,12 @@ def validate_config(cfg: dict, schema_path: str | Path = SCHEMA_PATH) -> dict:
         raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
                          f"{lat.get('fsr_start_state')!r} is not among fsr/start_states "
                          f"{fsr.get('start_states')}")
+    surface = fsr.get("surface", {})
+    if fsr.get("enabled") and surface.get("enabled") \
+            and lat.get("fsr_start_state") not in surface.get("start_states", []):
+        raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
+                         f"{lat.get('fsr_start_state')!r} is not among fsr/surface/start_states "
+                         f"{surface.get('start_states')} (ξ(t) is evaluated against its surface)")
     return cfg
 
 

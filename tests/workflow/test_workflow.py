@@ -146,6 +146,36 @@ def test_reduced_main_job_end_to_end(reduced_run):
     assert len(list((results / "reports/recordings").glob("P0*/*.rrd"))) == 3 * (1 + 16 + 4)
 
 
+def test_the_time_resolved_fsr_passes_through_the_thesis_instants(reduced_run):
+    """fsr_surface.csv at P1/P2 holds the Pmid/Ppeak points of fsr_points.csv (the same NLPs and
+    starts: equal to the solver's round-off), and ξ(t) is evaluated at the frames of the
+    event-based ξ, with the same values there."""
+    results = reduced_run / "results/ci"
+    surface = pd.read_csv(results / "fsr/fsr_surface.csv")
+    assert surface["platform_time_s"].nunique() == 5 and (surface["start_state"] == "free").all()
+    assert surface["success"].all() and (surface["max_violation"] < 1e-6).all()
+    points = pd.read_csv(results / "fsr/fsr_points.csv")
+    points = points[points["start_state"] == "free"]
+    for instant, condition in (("P1", "Pmid"), ("P2", "Ppeak")):
+        mine = surface[surface["instant"] == instant].set_index("cbar")["boundary_m"]
+        thesis = points[points["condition"] == condition].set_index("cbar")["boundary_m"]
+        assert len(mine) == 2
+        assert (mine - thesis.loc[mine.index]).abs().max() < 1e-9, instant
+    series = pd.read_csv(results / "lateral/xi_series.csv")
+    mos = pd.read_csv(results / "lateral/mos.csv")
+    keys = ["participant", "trial", "event"]
+    events = series[series["event"].isin(["P1", "P2"])].merge(
+        mos[mos["fsr_model"].isin(["Pmid", "Ppeak"])], on=keys, suffixes=("", "_event"))
+    assert len(events) == 2 * mos[mos["event"] == "P1"][["participant", "trial"]].drop_duplicates().shape[0]
+    assert (events["frame"] == events["frame_event"]).all()
+    both = events["xi_cm"].notna() | events["mos_cm"].notna()
+    assert ((events.loc[both, "xi_cm"] - events.loc[both, "mos_cm"]).abs() < 1e-9).all()
+    summary = pd.read_csv(results / "lateral/xi_summary.csv")
+    assert {"xi_min_cm", "xi_min_time_s", "frames_defined"} <= set(summary.columns)
+    assert (results / "lateral/figure_fsr_surface.svg").exists()
+    assert (results / "lateral/figure_xi_series.svg").exists()
+
+
 @pytest.mark.parametrize("change, reruns, untouched", [
     ({"lateral": {"strategy_threshold_m": 0.031}}, {"lateral_mos", "report"},
      {"process_participant", "record_participant", "study1_statistics", "fsr_solve"}),

@@ -56,6 +56,7 @@ def report_inputs():
         *([f"{RESULTS}/fsr/fsr_points.csv", f"{REPORTS}/recordings/fsr/index.json"]
           if config["fsr"]["enabled"] else []),
         *([f"{RESULTS}/lateral/mos.csv"] if config["fsr"]["enabled"] and HAS_PERTURBATIONS else []),
+        *([f"{RESULTS}/fsr/fsr_surface.csv"] if SURFACE_CHAINS else []),
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]
 

@@ -20,6 +20,13 @@ for _condition, _bounds in fsr_chains(_MODEL):
     else:
         FSR_CHAINS[_condition] = (_condition, "")
 
+# The time-resolved FSR (fsr.surface): one chain per anchor instant (P1 = Pmid, P2 = Ppeak) and
+# start-state rule, then one combine job.
+SURFACE = config["fsr"]["surface"]
+SURFACE_CHAINS = ({f"{anchor}.{rule}": (anchor, rule) for anchor in ("P1", "P2")
+                   for rule in SURFACE["start_states"]}
+                  if config["fsr"]["enabled"] and SURFACE["enabled"] else {})
+
 
 # Optional counterbalance trial as the first initial guess of every point (as in the thesis).
 TRIAL_GUESS = config["fsr"].get("trial_guess")
@@ -30,6 +37,7 @@ if config["fsr"]["enabled"] and TRIAL_GUESS and TRIAL_GUESS["participant"] not i
 
 wildcard_constraints:
     chain="|".join(c.replace(".", r"\.") for c in FSR_CHAINS),
+    surface_chain="|".join(c.replace(".", r"\.") for c in SURFACE_CHAINS) or "none",
 
 
 localrules:
@@ -143,3 +151,45 @@ rule fsr_record:
     shell:
         "python -m stabmargin fsr record --config {input.model:q} --continuous {input.continuous:q} "
         "--out-dir {params.out_dir:q} {input.solutions:q} > {log:q} 2>&1"
+
+
+rule fsr_surface_chain:
+    input:
+        model=rules.fsr_model.output[0],
+        trial_guess=[f"{RESULTS}/fsr/trial_guess.csv"] if TRIAL_GUESS else [],
+    output:
+        f"{RESULTS}/fsr/surface/{{surface_chain}}.csv",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/fsr/surface/{{surface_chain}}.log",
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=60,
+    params:
+        anchor=lambda wc: SURFACE_CHAINS[wc.surface_chain][0],
+        rule=lambda wc: SURFACE_CHAINS[wc.surface_chain][1],
+        trial=lambda wc, input: f"--trial-guess {input.trial_guess}" if TRIAL_GUESS else "",
+        code=code_version("fsr", "study2"),
+    shell:
+        "python -m stabmargin fsr surface --config {input.model:q} --anchor {params.anchor:q} "
+        "--start-state {params.rule:q} {params.trial} --out {output:q} > {log:q} 2>&1"
+
+
+rule fsr_surface:
+    input:
+        model=rules.fsr_model.output[0],
+        chains=expand(f"{RESULTS}/fsr/surface/{{surface_chain}}.csv", surface_chain=SURFACE_CHAINS),
+    output:
+        surface=report(f"{RESULTS}/fsr/fsr_surface.csv", caption="../report/fsr_surface.rst", category="Study 2"),
+        timing=f"{RESULTS}/fsr/fsr_surface_timing.csv",
+    conda:
+        "../envs/stabmargin.yaml"
+    log:
+        f"{LOGS}/fsr/surface_combine.log",
+    params:
+        code=code_version("fsr", "study2"),
+    shell:
+        "python -m stabmargin fsr surface-combine --config {input.model:q} --out {output.surface:q} "
+        "{input.chains:q} > {log:q} 2>&1"

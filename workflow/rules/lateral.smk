@@ -1,4 +1,6 @@
-# Adjusted lateral MoS on the large leftward perturbations against the FSRs (Study 2).
+# Adjusted lateral MoS on the large leftward perturbations against the FSRs (Study 2); with the
+# time-resolved FSR (fsr.surface) also ξ(t) along every trial.
+SURFACE_FILE = [f"{RESULTS}/fsr/fsr_surface.csv"] if SURFACE_CHAINS else []
 
 
 rule lateral_mos:
@@ -10,6 +12,7 @@ rule lateral_mos:
                           participant=PARTICIPANTS),
         fsr=f"{RESULTS}/fsr/fsr_continuous.csv",
         points=f"{RESULTS}/fsr/fsr_points.csv",
+        surface=SURFACE_FILE,
     output:
         mos=f"{RESULTS}/lateral/mos.csv",
         anova=report(f"{RESULTS}/lateral/anova.csv", caption="../report/lateral_anova.rst", category="Study 2"),
@@ -23,11 +26,16 @@ rule lateral_mos:
         figure_start_states=report(f"{RESULTS}/lateral/figure_fsr_start_states.svg", caption="../report/figure_fsr_start_states.rst", category="Study 2"),
         other=multiext(f"{RESULTS}/lateral/", "figure_fsr.pdf", "figure_fsr_start_states.pdf", "strategy_qc.csv", "posthoc.csv", "outliers.csv",
                        "table_6_3.tex", "figure_6_4.pdf", "figure_6_6.pdf", "lateral_meta.json"),
+        xi=[f"{RESULTS}/lateral/{name}" for name in ("xi_series.csv", "xi_summary.csv", "table_xi.csv",
+            "figure_fsr_surface.svg", "figure_fsr_surface.pdf", "figure_xi_series.svg",
+            "figure_xi_series.pdf")] if SURFACE_CHAINS else [],
     conda:
         "../envs/stabmargin.yaml"
     log:
         f"{LOGS}/lateral/mos.log",
     params:
+        surface=lambda wc, input: f"--surface {input.surface[0]}" if input.surface else "",
         code=code_version("study2", "fsr"),
     shell:
-        "python -m stabmargin lateral --config {input.cfg:q} --fsr {input.fsr:q} > {log:q} 2>&1"
+        "python -m stabmargin lateral --config {input.cfg:q} --fsr {input.fsr:q} {params.surface} "
+        "> {log:q} 2>&1"

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .conditions import Condition, Segment, build_mesh
+from .conditions import Condition, Segment, build_mesh, ds_phase_cap_s
 from .model import Model, joint_coordinates
 from .progress import DISMISSED, ProgressRule
 from .rules import START_STATES, TERMINALS
@@ -341,9 +341,8 @@ class CollocationOCP:
         tlo, thi = self.cfg["tf_bounds_s"]
         setb("tf", [0], tlo, thi)
         if self.has_ds:
-            ev = self.cond.events()
-            cap = min([self.cfg["ds_max_duration_s"]] + [e - 0.02 for e in ev])
-            setb("tds", [0], self.cfg.get("ds_min_duration_s", 0.02), cap)
+            setb("tds", [0], self.cfg.get("ds_min_duration_s", 0.02),
+                 ds_phase_cap_s(self.cond, self.cfg))
         else:
             setb("tds", [0], 0.0, 0.0)
         return lo, hi

@@ -9,9 +9,13 @@ the body) exact; it is our documented replacement for "N evenly spaced nodes ove
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-CATEGORIES = {"S": "S", "S_left": "S'", "S_right": "S''", "Pmid": "S", "Ppeak": "S"}
+import numpy as np
+
+# "Pt": the perturbation at an instant t of the platform waveform (the time-resolved FSR)
+CATEGORIES = {"S": "S", "S_left": "S'", "S_right": "S''", "Pmid": "S", "Ppeak": "S", "Pt": "S"}
+TIME_TOL_S = 1e-9
 
 
 @dataclass(frozen=True)
@@ -30,6 +34,9 @@ class Condition:
         Platform velocity at t0 (m/s, + = leftward).
     pieces : tuple of (t_end_s, acc_m_s2)
         Platform acceleration acc until t_end (from the previous t_end); afterwards 0.
+    platform_time_s : float or None
+        For the time-resolved FSR (name "Pt"): the instant of the platform waveform, s after
+        its onset, at which the point starts; None for the thesis' conditions.
     """
 
     name: str
@@ -37,6 +44,7 @@ class Condition:
     v0_m_s: float = 0.0
     pieces: tuple = field(default_factory=tuple)
     stance: str = "right"
+    platform_time_s: float | None = None
 
     @property
     def category(self) -> str:
@@ -78,6 +86,57 @@ def make_condition(name: str, cfg: dict) -> Condition:
     if name == "Ppeak":  # v = vp at deceleration onset
         return Condition(name, "ds", vp, ((t_acc, -acc),))
     raise ValueError(f"unknown condition {name!r}")
+
+
+def ds_phase_cap_s(cond: Condition, ocp_cfg: dict) -> float:
+    """Longest double-support phase (s): ``ds_max_duration_s``, and never closer than 20 ms to
+    the platform's first acceleration jump (the phase's mesh segment has one acceleration)."""
+    return min([ocp_cfg["ds_max_duration_s"]] + [e - 0.02 for e in cond.events()])
+
+
+def waveform_duration_s(cfg: dict) -> float:
+    """Duration of the square-wave waveform (acceleration + deceleration), s."""
+    p = cfg["perturbation"]
+    return 2 * p["peak_velocity_m_s"] / p["acceleration_m_s2"]
+
+
+def perturbation_instant(platform_time_s: float, cfg: dict) -> Condition:
+    """The perturbation condition that starts ``platform_time_s`` after the waveform's onset:
+    the platform at that instant's velocity, then the rest of the waveform.
+
+    At the instants of P1 (half the peak velocity, accelerating) and P2 (the peak velocity)
+    this is exactly the Pmid and Ppeak condition (the same numbers, not recomputed); from the
+    end of the deceleration on the platform is at rest (the S condition).
+    """
+    p = cfg["perturbation"]
+    acc, vp = p["acceleration_m_s2"], p["peak_velocity_m_s"]
+    t_acc, tau = vp / acc, float(platform_time_s)
+    if tau < -TIME_TOL_S:
+        raise ValueError(f"platform time {tau} s: the waveform starts at 0")
+    for name, at in (("Pmid", t_acc / 2), ("Ppeak", t_acc)):
+        if abs(tau - at) < TIME_TOL_S:
+            return replace(make_condition(name, cfg), name="Pt", platform_time_s=tau)
+    if tau < t_acc:
+        pieces, v0 = ((t_acc - tau, acc), (2 * t_acc - tau, -acc)), acc * tau
+    elif tau < 2 * t_acc - TIME_TOL_S:
+        pieces, v0 = ((2 * t_acc - tau, -acc),), acc * (2 * t_acc - tau)
+    else:
+        pieces, v0 = (), 0.0
+    return Condition("Pt", "ds", v0, pieces, platform_time_s=tau)
+
+
+def surface_instants(cfg: dict) -> list[float]:
+    """Instants (s after onset) of the time-resolved FSR: every ``fsr.surface.step_s`` from the
+    onset to the end of the deceleration, with the instants of P1 and P2 always among them."""
+    step = float(cfg["fsr"]["surface"]["step_s"])
+    if step <= 0:
+        raise ValueError(f"fsr.surface.step_s must be positive, got {step}")
+    end = waveform_duration_s(cfg)
+    t_acc = end / 2
+    grid = np.arange(0.0, end + step / 2, step)
+    grid = np.append(grid[grid < end - TIME_TOL_S], [end, t_acc / 2, t_acc])
+    grid = np.unique(np.round(grid, 9))
+    return [float(t) for t in grid]
 
 
 @dataclass(frozen=True)

@@ -13,14 +13,12 @@ import json
 import multiprocessing as mp
 import sys
 import time
-import warnings
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator, interp1d
 
 from . import guesses as G
 from .collocation import CollocationOCP
-from .conditions import make_condition
+from .conditions import ds_phase_cap_s, make_condition
 from .hof import hof_boundary
 from .model import Model
 from .parameters import params_from_dict
@@ -70,20 +68,22 @@ def _run_start(ocp, name, q_ref, beta, w0):
 
 
 def plan_starts(n_starts: int, neighbour: bool, trial: bool, ds_available: bool,
-                ds_starts: int = 1) -> tuple[list[str], int]:
+                ds_starts: int = 1, earlier_instant: bool = False) -> tuple[list[str], int]:
     """A point's start budget: (names of the lift-off-at-t0 starts, number of DS-phase starts).
 
     ``n_starts`` counts every solve of the point; the DS-phase structure gets ``ds_starts`` of
     them when it exists, but at least one start always goes to lift-off at t0.
+    ``earlier_instant``: the time-resolved FSR's solution of the same c̄ at the previous instant
+    exists; it is the first start after the trial's.
     """
-    names = (["trial"] if trial else []) + \
+    names = (["trial"] if trial else []) + (["instant"] if earlier_instant else []) + \
         [n for n in START_ORDER if n != "neighbour" or neighbour]
     n_ds = max(0, min(ds_starts, n_starts - 1)) if ds_available else 0
     return names[:max(n_starts - n_ds, 0)], n_ds
 
 
 def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, trial=None,
-                ds_starts: int = 1) -> tuple[dict, tuple | None]:
+                ds_starts: int = 1, earlier=None) -> tuple[dict, tuple | None]:
     """Multistart solve of one point; keep the best converged start.
 
     ``ocps``: {"liftoff_t0": OCP, "ds_phase": OCP or None}. ``prev``: (ocp, w) of the nearest
@@ -92,7 +92,8 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     both structures: the last ``ds_starts`` of them (never all) go to the double-support-phase
     structure, warm-started from the best solution so far; the others are starts of the
     lift-off-at-t0 structure in START_ORDER (the trial first when there is one, then the
-    neighbour).
+    neighbour). ``earlier``: (ocp, w) of the same c̄ at the time-resolved FSR's previous
+    instant (another NLP: another platform state at t0), tried after the trial.
     """
     main = ocps["liftoff_t0"]
     p = main.model.p
@@ -101,6 +102,8 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
                start_state=rule, terminal=main.terminal, omega0_per_s=p.omega0_per_s,
                cbar=cbar, bound=bound,
                l_B_m=p.bos_width_m, hof_boundary_m=float(hof_boundary(cbar, p.bos_width_m, bound)))
+    if main.cond.platform_time_s is not None:
+        row["platform_time_s"] = main.cond.platform_time_s
     t0 = time.perf_counter()
     try:
         q_ref = G.reference_configuration(main.model, cbar, main.cond.initial_contact)
@@ -113,11 +116,12 @@ def solve_point(ocps: dict, cbar: float, bound: str, n_starts: int, prev=None, t
     # the trial is a counterbalance on the right foot: no start for a left-stance point
     trial = trial if main.model.stance == "right" else None
     names, n_ds = plan_starts(n_starts, prev is not None, trial is not None, ds is not None,
-                              ds_starts)
+                              ds_starts, earlier is not None)
     sols = []
     for name in names:
-        if name == "neighbour":
-            w0 = G.transfer_guess(prev[0], prev[1], main)
+        if name in ("neighbour", "instant"):
+            source = prev if name == "neighbour" else earlier
+            w0 = G.transfer_guess(source[0], source[1], main)
             w0 = G.neighbour_guess(main, w0, q_ref)
         else:
             w0 = _guess(main, name, q_ref, trial)
@@ -178,13 +182,20 @@ def start_state(cfg: dict) -> str:
     return rule
 
 
-def build_condition(name: str, cfg: dict) -> dict:
-    """The NLP structures of one condition: ``{"liftoff_t0": OCP[, "ds_phase": OCP]}``."""
-    cond = make_condition(name, cfg)
+def build_condition(name_or_condition, cfg: dict) -> dict:
+    """The NLP structures of one condition (a name of CONDITIONS, or a ``Condition``):
+    ``{"liftoff_t0": OCP[, "ds_phase": OCP]}``.
+
+    No double-support-phase structure where the platform's first acceleration jump comes
+    sooner than the shortest phase allows (its duration would have no feasible value).
+    """
+    cond = make_condition(name_or_condition, cfg) if isinstance(name_or_condition, str) \
+        else name_or_condition
     model = Model(params_from_dict(cfg), stance=cond.stance)
     kw = dict(start_state=start_state(cfg), terminal=cfg["fsr"].get("terminal", "thesis"))
     ocps = {"liftoff_t0": CollocationOCP(model, cond, cfg["ocp"], **kw)}
-    if cond.initial_contact == "ds" and cfg["ocp"].get("ds_phase_starts", 1):
+    if cond.initial_contact == "ds" and cfg["ocp"].get("ds_phase_starts", 1) \
+            and ds_phase_cap_s(cond, cfg["ocp"]) >= cfg["ocp"].get("ds_min_duration_s", 0.02):
         ocps["ds_phase"] = CollocationOCP(model, cond, cfg["ocp"], ds_phase=True, **kw)
     return ocps
 
@@ -222,31 +233,8 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
     seed = cfg["fsr"].get("sweep_seed_cbar", 1.0)
     rows = []
     for bound in ("upper", "lower"):
-        solved, by_cb, first_near = {}, {}, {}
-        todo = sorted((t for t in tasks if t[2] == bound), key=lambda t: (abs(t[1] - seed), t[1]))
-        for _, cb, b in todo:
-            near = min(solved, key=lambda c: abs(c - cb)) if solved else None
-            row, sol = solve_point(ocps, cb, b, n_starts, solved.get(near), trial=trial,
-                                   ds_starts=ds_starts)
-            by_cb[cb], first_near[cb] = row, near
-            if sol is not None:
-                solved[cb], row["neighbour_cbar"] = sol, near
-        for _, cb, b in todo:  # retry pass, only from a neighbour the first pass did not have
-            near = min((c for c in solved if c != cb), key=lambda c: abs(c - cb), default=None)
-            if by_cb[cb]["success"] or near is None or not by_cb[cb].get("starts_tried") \
-                    or near == first_near[cb]:
-                continue
-            row, sol = solve_point(ocps, cb, b, 1, solved[near], ds_starts=0)
-            row["starts_tried"] += by_cb[cb]["starts_tried"]
-            row["wall_time_s"] += by_cb[cb]["wall_time_s"]
-            row["start_log"] = f"{by_cb[cb]['start_log']};retry:{row['start_log']}"
-            if sol is not None:
-                solved[cb], by_cb[cb] = sol, row
-            else:
-                by_cb[cb]["starts_tried"] = row["starts_tried"]
-                by_cb[cb]["wall_time_s"] = row["wall_time_s"]
-                by_cb[cb]["start_log"] = row["start_log"]
-        rows += list(by_cb.values())
+        cbars_b = [t[1] for t in tasks if t[2] == bound]
+        rows += list(sweep_bound(ocps, cbars_b, bound, n_starts, seed, trial, ds_starts)[0].values())
     if defined_lower:
         rows += [_defined_lower(model.p, cb, name, ocps["liftoff_t0"].start_state,
                                 ocps["liftoff_t0"].terminal)
@@ -255,6 +243,43 @@ def solve_condition(name: str, cfg: dict, cbars=None, bounds=None, n_starts=None
     for r in rows:
         r["model_hash"] = digest
     return sorted(rows, key=lambda r: (r["bound"], r["cbar"]))
+
+
+def sweep_bound(ocps: dict, cbars, bound: str, n_starts: int, seed: float, trial=None,
+                ds_starts: int = 1, earlier: dict | None = None) -> tuple[dict, dict]:
+    """One boundary of one condition over ``cbars``: swept from the c̄ nearest ``seed`` outwards,
+    each point warm-started from its nearest solved neighbour, then one retry pass for failed
+    points whose neighbours solved (from a neighbour the first pass did not have).
+
+    ``earlier``: c̄ -> (ocp, w), the time-resolved FSR's solutions at the previous instant.
+    Returns (c̄ -> row, c̄ -> (ocp, w) of the converged points).
+    """
+    earlier = earlier or {}
+    solved, by_cb, first_near = {}, {}, {}
+    todo = sorted(cbars, key=lambda c: (abs(c - seed), c))
+    for cb in todo:
+        near = min(solved, key=lambda c: abs(c - cb)) if solved else None
+        row, sol = solve_point(ocps, cb, bound, n_starts, solved.get(near), trial=trial,
+                               ds_starts=ds_starts, earlier=earlier.get(cb))
+        by_cb[cb], first_near[cb] = row, near
+        if sol is not None:
+            solved[cb], row["neighbour_cbar"] = sol, near
+    for cb in todo:  # retry pass, only from a neighbour the first pass did not have
+        near = min((c for c in solved if c != cb), key=lambda c: abs(c - cb), default=None)
+        if by_cb[cb]["success"] or near is None or not by_cb[cb].get("starts_tried") \
+                or near == first_near[cb]:
+            continue
+        row, sol = solve_point(ocps, cb, bound, 1, solved[near], ds_starts=0)
+        row["starts_tried"] += by_cb[cb]["starts_tried"]
+        row["wall_time_s"] += by_cb[cb]["wall_time_s"]
+        row["start_log"] = f"{by_cb[cb]['start_log']};retry:{row['start_log']}"
+        if sol is not None:
+            solved[cb], by_cb[cb] = sol, row
+        else:
+            by_cb[cb]["starts_tried"] = row["starts_tried"]
+            by_cb[cb]["wall_time_s"] = row["wall_time_s"]
+            by_cb[cb]["start_log"] = row["start_log"]
+    return by_cb, solved
 
 
 def _defined_lower(p, cbar, name, rule, terminal):
@@ -342,55 +367,3 @@ def run_fsr(cfg: dict, conditions=CONDITIONS, workers: int | None = None, cbars=
     order = {c: i for i, c in enumerate(conditions)}
     return sorted(rows, key=lambda r: (order[r["condition"]], r["start_state"], r["bound"],
                                        r["cbar"]))
-
-
-INTERPOLANTS = ("pchip", "cubic")
-
-
-def continuous_fsr(rows: list[dict], l_b_m: float, step: float = 0.01,
-                   conditions=("S", "Pmid", "Ppeak"),
-                   interpolant: str = "pchip") -> dict[str, np.ndarray]:
-    """Each condition's upper boundary over cbar in [0, 1] (and Hof's), by ``interpolant``:
-    ``pchip`` (default; shape-preserving piecewise-cubic Hermite: no overshoot between the 4-5
-    points, monotone data stay monotone) or ``cubic`` (the thesis' cubic spline, not-a-knot).
-
-    Failed points are left out with a warning and never bridged: the curve is NaN between the
-    converged neighbours of a failed interior point, and outside the range of converged cbar
-    (no extrapolation). With fewer than 4 points the cubic spline degrades to quadratic/linear
-    interpolation (warned; PCHIP needs 2), with fewer than 2 the column is NaN.
-    """
-    if interpolant not in INTERPOLANTS:
-        raise ValueError(f"continuous FSR interpolant {interpolant!r}: expected one of {INTERPOLANTS}")
-    grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 10)
-    out = {"cbar": grid, "Hof": hof_boundary(grid, l_b_m)}
-    for c in conditions:
-        pts = [r for r in rows if r["condition"] == c and r["bound"] == "upper"
-               and 0 <= r["cbar"] <= 1]
-        bad = sorted(r["cbar"] for r in pts if not r.get("success"))
-        if bad:
-            warnings.warn(f"continuous FSR {c}: failed points left out at cbar={bad}")
-        ok = sorted((r["cbar"], r["boundary_m"]) for r in pts if r.get("success"))
-        x = np.array([a for a, _ in ok])
-        y = np.array([b for _, b in ok])
-        if len(x) >= 2 and interpolant == "pchip":
-            out[c] = PchipInterpolator(x, y, extrapolate=False)(grid)
-        elif len(x) >= 4:
-            out[c] = CubicSpline(x, y)(grid)
-        elif len(x) >= 2:
-            warnings.warn(f"continuous FSR {c}: only {len(x)} points, lower-order interpolation")
-            out[c] = interp1d(x, y, kind="quadratic" if len(x) == 3 else "linear",
-                              fill_value="extrapolate")(grid)
-        else:
-            warnings.warn(f"continuous FSR {c}: fewer than 2 converged points")
-            out[c] = np.full_like(grid, np.nan)
-        if len(x) and (x.min() > 0 or x.max() < 1):  # never extrapolate over failed ends
-            warnings.warn(f"continuous FSR {c}: NaN outside converged cbar [{x.min()}, {x.max()}]")
-            out[c] = np.where((grid >= x.min() - 1e-12) & (grid <= x.max() + 1e-12), out[c], np.nan)
-        for cb in bad:  # never bridge a failed interior point
-            below, above = x[x < cb], x[x > cb]
-            if len(below) and len(above):
-                warnings.warn(f"continuous FSR {c}: NaN between cbar {below.max()} and "
-                              f"{above.min()} (failed point at {cb})")
-                gap = (grid > below.max() + 1e-12) & (grid < above.min() - 1e-12)
-                out[c] = np.where(gap, np.nan, out[c])
-    return out

@@ -80,6 +80,22 @@ ARTEFACTS = {
                         "the others); the variances (cm²) of the random intercepts and the residual."),
     "lateral/figure_6_4.svg": ("study2", "Figure 6.4 — states at P1", "FSR boundaries with every trial's state at P1."),
     "lateral/figure_6_6.svg": ("study2", "Figure 6.6 — states at P2", "FSR boundaries with every trial's state at P2."),
+    "lateral/figure_fsr_surface.svg": ("study2", "Time-resolved FSR (beyond the thesis)",
+                                       "Upper boundary ċ/ω0 (cm) of the perturbation FSR over c̄ and "
+                                       "the platform time from the onset to the end of the "
+                                       "deceleration; dots: solved points, ×: failed points (the "
+                                       "surface is blank around them); dashed: P1 and P2, the "
+                                       "thesis' Pmid and Ppeak."),
+    "lateral/figure_xi_series.svg": ("study2", "ξ(t) along the large leftward trials",
+                                     "Adjusted lateral MoS at every frame from the onset against the "
+                                     "time-resolved FSR at the trial's platform time, per strategy "
+                                     "(mean ± SD; thin: trials); markers: ξ at P1 (○) and P2 (□)."),
+    "lateral/table_xi.csv": ("study2", "Minimum of ξ(t) per strategy",
+                             "Mean and SD over trials of the minimum of ξ(t) (cm), its time after "
+                             "the onset (s), and ξ at P1 and P2 (cm); n trials."),
+    "fsr/fsr_surface.csv": ("study2", "Time-resolved FSR points",
+                            "Every point of the surface: platform time, c̄, boundary ċ/ω0 (m), "
+                            "solver status, iterations, starts; P1/P2 rows are the Pmid/Ppeak NLPs."),
     "study1/qc_summary.csv": ("qc", "Trial quality control", "Gaps filled and left, onset, stepping per trial."),
     "study1/exclusions.csv": ("qc", "Exclusions", "Trials excluded from the statistics, each with its reason."),
 }
@@ -221,6 +237,23 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
             f"in single support, where no rule applies. Computed: {', '.join(rules)}; the adjusted "
             f"lateral MoS, Table 6.3 and the mixed ANOVAs use '{used}'; the sensitivity table gives "
             "Table 6.3 under every rule computed.")
+        surface = cfg.get("fsr", {}).get("surface", {})
+        if surface.get("enabled") and "surface" in f:
+            paras.append(
+                "Time-resolved FSR (beyond the thesis, which solved P1 and P2 only): the perturbation "
+                f"FSR at every {f['surface']['step_s']:g} s of the platform waveform from its onset to "
+                "the end of the deceleration (P1 and P2 among the instants), each instant its own "
+                "condition (the platform at that instant's velocity, then the rest of the waveform), "
+                f"at the c̄ of the perturbation grid, under the rule(s) {', '.join(surface['start_states'])}. "
+                "P1 and P2 are solved exactly as Pmid and Ppeak; every other instant belongs to the "
+                "nearer of the two and is warm-started along t from its neighbour nearer it "
+                f"({f['surface']['starts_per_point']} starts per point, the first the previous "
+                "instant's solution). The surface is a PCHIP in c̄ at every instant and then in t, "
+                "undefined around failed points. ξ(t) is evaluated at every frame of every large "
+                "leftward trial from the onset to the end of the window, at the trial's platform "
+                "time: its onset, P1 and P2 mapped onto the model waveform's (piecewise linear), then "
+                "the trial's own clock up to the end of the deceleration, after which the platform is "
+                "at rest (the surface's last instant).")
         paras.append("Modelling and solver choices that the thesis does not state (named parameters "
                      "of the model file, with the values of this run): " + "; ".join(
                          f"{text} ({value})" for text, value in fsr_choices(ocp)) + ".")

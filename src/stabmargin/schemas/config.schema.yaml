@@ -192,6 +192,20 @@ properties:
         description: "Parameters of the model file to change for this run, by dotted path, e.g. {fsr.starts_per_point: 1, fsr.cbar_S: [0.75, 1.0], joints.hip.peak_torque_Nm_per_kg.positive: 1.8}; the run's resolved file is results/fsr/ocp_model.resolved.yaml."
         type: object
         default: {}
+      surface:
+        description: "The time-resolved FSR (beyond the thesis): the perturbation FSR at instants of the platform waveform x c̄ (grid, blocks and starts in the model file's fsr.surface), results/fsr/fsr_surface.csv, and the adjusted lateral MoS along every large leftward trial, ξ(t), against it."
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          enabled: {description: "Solve the time-resolved FSR and evaluate ξ(t).", type: boolean, default: true}
+          start_states:
+            description: "Start-state rules of the surface (each its own jobs); ξ(t) uses lateral.fsr_start_state, which must be among them."
+            type: array
+            items: {enum: [free, lift_only, foot_at_rest]}
+            minItems: 1
+            uniqueItems: true
+            default: [free]
       trial_guess:
         description: "A counterbalance (fBoS) trial tried as the first initial guess of every FSR point, as the thesis did: {participant: P01, trial: left_large_1, duration_s: 1.0}; its frontal-plane posture from the perturbation onset over duration_s (default 1 s) is written to results/fsr/trial_guess.csv and resampled to each mesh. null: no trial (the FSR then does not depend on the data)."
         type: [object, "null"]

@@ -108,3 +108,69 @@ def start_state_figure(points: pd.DataFrame, base: Path) -> None:
     fig.suptitle("FSR under each start-state rule (× = failed point)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, base)
+
+
+def surface_figure(points: pd.DataFrame, surface, base: Path) -> None:
+    """The time-resolved FSR: the upper boundary ċ_max/ω0 (cm) over c̄ and the platform time,
+    filled contours of the interpolant (blank where undefined), the solved points as dots,
+    failed ones as crosses, the instants of P1 and P2 as lines (SVG and PDF)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = np.linspace(surface.instants[0], surface.instants[-1], 121)
+    grid = 100 * surface.at_instants(t)
+    fig, ax = plt.subplots(figsize=(6.4, 4.3))
+    filled = ax.contourf(surface.cbar, t, np.ma.masked_invalid(grid), levels=16, cmap="viridis")
+    fig.colorbar(filled, ax=ax, label="upper boundary ċ/ω0 (cm, negative = rightward)")
+    ok = points["success"].astype(str).str.lower() == "true"
+    ax.scatter(points.loc[ok, "cbar"], points.loc[ok, "platform_time_s"], s=8, color="w",
+               edgecolor="k", lw=0.4, label="converged point", zorder=3)
+    ax.scatter(points.loc[~ok, "cbar"], points.loc[~ok, "platform_time_s"], marker="x",
+               color="r", label="failed point", zorder=3)
+    for name in ("P1", "P2"):
+        at = points.loc[points["instant"] == name, "platform_time_s"]
+        if len(at):
+            ax.axhline(float(at.iloc[0]), color="w", lw=0.8, ls="--")
+            ax.text(1.0, float(at.iloc[0]), f" {name}", va="center", ha="left", fontsize=8)
+    ax.set_xlabel("c̄ (CoM position in BoS widths from the right boundary)")
+    ax.set_ylabel("platform time after onset (s)")
+    ax.set_title("Time-resolved FSR (perturbation, leftward platform)")
+    ax.legend(fontsize=7, frameon=True, loc="lower left")
+    fig.tight_layout()
+    save_figure(fig, base)
+
+
+def xi_figure(series: pd.DataFrame, base: Path) -> None:
+    """ξ(t) per strategy: mean ± SD over trials against the time after onset (cm), each trial
+    thin; ξ at P1 and P2 marked (SVG and PDF)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    step = float(np.median(np.diff(np.sort(series["time_s"].unique())))) if len(series) > 1 else 0.01
+    binned = series.assign(t=(series["time_s"] / step).round() * step)
+    for strategy, g in binned.groupby("strategy"):
+        colour = STRATEGY_COLOURS.get(strategy)
+        for _, trial in g.groupby(["participant", "trial"]):
+            ax.plot(trial["t"], trial["xi_cm"], color=colour, lw=0.3, alpha=0.35)
+        stats = g.groupby("t")["xi_cm"].agg(["mean", "std"])
+        n = g.groupby(["participant", "trial"]).ngroups
+        ax.plot(stats.index, stats["mean"], color=colour, lw=1.8, label=f"{strategy} (n={n})")
+        ax.fill_between(stats.index, stats["mean"] - stats["std"], stats["mean"] + stats["std"],
+                        color=colour, alpha=0.15, lw=0)
+        for event, marker in (("P1", "o"), ("P2", "s")):
+            at = g[g["event"] == event]
+            ax.errorbar(at["time_s"].mean(), at["xi_cm"].mean(), yerr=at["xi_cm"].std(),
+                        xerr=at["time_s"].std(), fmt=marker, color=colour, ms=5, mec="k",
+                        capsize=2, zorder=4)
+    ax.axhline(0, color="0.5", lw=0.7)
+    ax.set_xlabel("time after the perturbation onset (s)  (○ P1, □ P2: mean ± SD)")
+    ax.set_ylabel("ξ(t), adjusted lateral MoS (cm)")
+    ax.set_title("ξ(t) against the time-resolved FSR")
+    ax.legend(fontsize=7, frameon=False)
+    fig.tight_layout()
+    save_figure(fig, base)

@@ -66,6 +66,19 @@ def add_parser(subparsers, record=None) -> argparse.ArgumentParser:
     c = sub.add_parser("combine", parents=[common], help="batch CSVs -> fsr_points + continuous")
     c.add_argument("inputs", nargs="+")
     c.add_argument("--out-dir", required=True)
+    sf = sub.add_parser("surface", parents=[common],
+                        help="one chain of the time-resolved FSR: an anchor instant (P1 = Pmid, "
+                             "P2 = Ppeak) solved as its condition, then the instants nearer it, "
+                             "warm-started along t (fsr.surface in the model file)")
+    sf.add_argument("--anchor", required=True, choices=["P1", "P2"])
+    sf.add_argument("--start-state", default=None, choices=START_STATES,
+                    help="start-state rule (default fsr.start_state of the model file)")
+    sf.add_argument("--trial-guess", default=None, help=trial_help)
+    sf.add_argument("--out", required=True, help="the chain's rows (CSV)")
+    sc = sub.add_parser("surface-combine", parents=[common],
+                        help="surface chain CSVs -> fsr_surface.csv (+ fsr_surface_timing.csv)")
+    sc.add_argument("inputs", nargs="+")
+    sc.add_argument("--out", required=True, help="fsr_surface.csv; the timing table beside it")
     rec = sub.add_parser("record", parents=[common], help="rerun recordings of stored solutions")
     rec.add_argument("solutions", nargs="*",
                      help=".npz files written by solve --solutions-dir, or folders of them")
@@ -101,12 +114,15 @@ def _cfg(args):
     return load_params(args.config).raw
 
 
-def write_rows(rows, path) -> pd.DataFrame:
+SURFACE_COLUMNS = ["platform_time_s", "instant"] + COLUMNS
+
+
+def write_rows(rows, path, columns=COLUMNS) -> pd.DataFrame:
     df = pd.DataFrame(rows)
-    for col in COLUMNS:
+    for col in columns:
         if col not in df:
             df[col] = pd.NA
-    df = df[COLUMNS]
+    df = df[columns]
     from stabmargin.io.tables import write_csv_atomic
     write_csv_atomic(df, path)
     return df
@@ -152,31 +168,9 @@ def per_rule_points(df: pd.DataFrame, default_rule: str) -> pd.DataFrame:
 def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Concatenate batch CSVs into ``fsr_points.csv`` and write ``fsr_continuous.csv``, both with
     one complete table per start-state rule found in the batches (column ``start_state``)."""
-    from stabmargin.fsr.sweep import continuous_fsr, model_hash, start_state
-    parts = []
-    for path in inputs:
-        part = pd.read_csv(path)
-        if part.empty:
-            raise ValueError(f"{path}: empty FSR batch (no point solved); solve it again")
-        for col in ("start_state", "model_hash"):
-            if col not in part:
-                raise ValueError(f"{path}: batch without a {col} column (written by an older "
-                                 "version); solve it again")
-        parts.append(part.assign(_file=str(path)))
-    df = pd.concat(parts, ignore_index=True)
-    # every batch must come from this model file: a batch of another model never replaces a point
-    expected = model_hash(cfg)
-    alien = df[df["model_hash"] != expected]
-    if len(alien):
-        raise ValueError(f"{alien['_file'].iloc[0]}: FSR batch of another model (model_hash "
-                         f"{alien['model_hash'].iloc[0]}, the model file {expected}); solve it "
-                         "again with this model file")
-    dup = df[df.duplicated(["condition", "start_state", "cbar", "bound"], keep=False)]
-    if len(dup):
-        r = dup.iloc[0]
-        raise ValueError(f"{', '.join(sorted(set(dup['_file'])))}: point {r['condition']} "
-                         f"{r['start_state']} c̄={r['cbar']:g} {r['bound']} in more than one batch")
-    df = df.drop(columns="_file")
+    from stabmargin.fsr.continuous import continuous_fsr
+    from stabmargin.fsr.sweep import start_state
+    df = read_batches(inputs, cfg, ["condition", "start_state", "cbar", "bound"])
     df = per_rule_points(df, start_state(cfg))
     l_b = float(df["l_B_m"].dropna().iloc[0])
     tables = []
@@ -206,14 +200,64 @@ def combine(inputs, out_dir, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
     return df, cdf
 
 
+def read_batches(inputs, cfg, keys) -> pd.DataFrame:
+    """Batch CSVs of one model file, concatenated: an empty batch, one written by an older
+    version, one of another model (``model_hash``) or a point in two batches is an error."""
+    from stabmargin.fsr.sweep import model_hash
+    parts = []
+    for path in inputs:
+        part = pd.read_csv(path)
+        if part.empty:
+            raise ValueError(f"{path}: empty FSR batch (no point solved); solve it again")
+        for col in ("start_state", "model_hash"):
+            if col not in part:
+                raise ValueError(f"{path}: batch without a {col} column (written by an older "
+                                 "version); solve it again")
+        parts.append(part.assign(_file=str(path)))
+    df = pd.concat(parts, ignore_index=True)
+    # every batch must come from this model file: a batch of another model never replaces a point
+    expected = model_hash(cfg)
+    alien = df[df["model_hash"] != expected]
+    if len(alien):
+        raise ValueError(f"{alien['_file'].iloc[0]}: FSR batch of another model (model_hash "
+                         f"{alien['model_hash'].iloc[0]}, the model file {expected}); solve it "
+                         "again with this model file")
+    dup = df[df.duplicated(keys, keep=False)]
+    if len(dup):
+        r = dup.iloc[0]
+        label = {"cbar": lambda v: f"c̄={v:g}", "platform_time_s": lambda v: f"t={v:g} s"}
+        where = " ".join(label.get(k, str)(r[k]) for k in keys)
+        raise ValueError(f"{', '.join(sorted(set(dup['_file'])))}: point {where} in more than "
+                         "one batch")
+    return df.drop(columns="_file")
+
+
+def combine_surface(inputs, out, cfg) -> pd.DataFrame:
+    """The surface chains' CSVs into ``fsr_surface.csv`` (long: start-state rule x instant x c̄,
+    the diagnostics of ``fsr_points.csv``) and its wall times into ``fsr_surface_timing.csv``."""
+    from stabmargin.io.tables import write_all_or_nothing
+    keys = ["start_state", "platform_time_s", "cbar", "bound"]
+    df = read_batches(inputs, cfg, keys)
+    df = df.sort_values(keys).reset_index(drop=True)
+    points, timing = split_timing(df, keys)
+    out = Path(out)
+    write_all_or_nothing({out: lambda tmp: points.to_csv(tmp, index=False),
+                          out.with_name(out.stem + "_timing.csv"):
+                              lambda tmp: timing.to_csv(tmp, index=False)})
+    n_ok = int(df["success"].astype(str).str.lower().eq("true").sum())
+    print(f"fsr surface: {n_ok} of {len(df)} points converged, "
+          f"{df['platform_time_s'].nunique()} instants -> {out}")
+    return points
+
+
 TIMING_KEYS = ["condition", "start_state", "bound", "cbar"]
 
 
-def split_timing(points: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+def split_timing(points: pd.DataFrame, keys=TIMING_KEYS) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(result table, timing table): wall times differ between runs of the same code, so they
     live in ``fsr_timing.csv`` (the point's seconds and each start's) and the result keeps each
     start's name, IPOPT iterations and outcome; reruns then give identical result tables."""
-    timing = points.reindex(columns=TIMING_KEYS + ["wall_time_s", "start_log"])
+    timing = points.reindex(columns=list(keys) + ["wall_time_s", "start_log"])
     result = points.drop(columns="wall_time_s", errors="ignore")
     result["start_log"] = [";".join(e.rpartition(":")[0] for e in log.split(";"))
                            if isinstance(log, str) and log else log
@@ -267,6 +311,19 @@ def run(args) -> int:
         print(df[["condition", "start_state", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]
               .to_string(index=False))
         return 0 if all(r.get("success") for r in rows) else 3  # 3: some points failed
+    if cmd == "surface":
+        from stabmargin.fsr.surface import solve_surface_chain
+        if args.start_state:
+            cfg = with_start_state(cfg, args.start_state)
+        rows = solve_surface_chain(cfg, args.anchor, _trial(args.trial_guess),
+                                   log=lambda m: print(m, file=sys.stderr, flush=True))
+        write_rows(rows, args.out, SURFACE_COLUMNS)
+        n_ok = sum(bool(r["success"]) for r in rows)
+        print(f"fsr surface {args.anchor}: {n_ok} of {len(rows)} points converged -> {args.out}")
+        return 0
+    if cmd == "surface-combine":
+        combine_surface(args.inputs, args.out, cfg)
+        return 0
     if cmd == "combine":
         df, _ = combine(args.inputs, args.out_dir, cfg)
         print(df[["condition", "start_state", "cbar", "bound", "boundary_m", "hof_boundary_m", "status"]]

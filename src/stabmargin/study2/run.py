@@ -8,7 +8,8 @@ import numpy as np
 import pandas as pd
 
 from stabmargin.study2 import analysis as lateral
-from stabmargin.study2.figures import fsr_figure, phase_figure, start_state_figure
+from stabmargin.study2.figures import (fsr_figure, phase_figure, start_state_figure,
+                                       surface_figure, xi_figure)
 from stabmargin.fsr.rules import START_STATES
 
 
@@ -41,6 +42,51 @@ def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
                 elif t.condition == "quiet":
                     rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids_rule)
     return pd.DataFrame(rows), pd.DataFrame(decisions)
+
+
+def read_surface(path, rule: str, fsr: pd.DataFrame) -> dict:
+    """The time-resolved FSR of start-state rule ``rule`` from ``fsr_surface.csv``: its points,
+    the interpolant (on the continuous FSR's c̄ grid, ``fsr``), the model's BoS width, the
+    anchor instants and the end of the waveform."""
+    from stabmargin.fsr.continuous import BoundarySurface
+
+    points = pd.read_csv(path)
+    points = points[points["start_state"] == rule]
+    if points.empty:
+        raise ValueError(f"{path}: no time-resolved FSR for start-state rule {rule!r}")
+    anchors = {name: float(points.loc[points["instant"] == name, "platform_time_s"].iloc[0])
+               for name in ("P1", "P2")}
+    grid = np.sort(fsr["c_bar"].unique())
+    return {"points": points, "surface": BoundarySurface(points, float(np.median(np.diff(grid)))),
+            "l_b_m": float(points["l_B_m"].dropna().iloc[0]), "anchors": anchors,
+            "end_s": float(points["platform_time_s"].max())}
+
+
+def xi_tables(results: Path, decisions: pd.DataFrame, rule: str, surface: dict,
+              cfg: dict) -> dict[str, pd.DataFrame]:
+    """ξ(t) of every large leftward trial against the time-resolved FSR (``xi_series``), its
+    minimum and time per trial (``xi_summary``) and per strategy (``table_xi``)."""
+    from stabmargin.kinematics.segments import SegmentModel
+    from stabmargin.study2 import xi_series as xs
+
+    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
+    qc = pd.read_parquet(results / "study1" / "qc.parquet").set_index(["participant", "trial"])
+    series = []
+    for pid, trials in decisions.groupby("participant"):
+        ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
+                                 filters=[("model", "==", reference)])
+        for d in trials.itertuples():
+            t = qc.loc[(pid, d.trial)]
+            ids = {"start_state": rule, "participant": pid, "trial": d.trial,
+                   "strategy": d.strategy}
+            series.append(xs.trial_xi_series(
+                ts_all[ts_all["trial"] == d.trial], surface["surface"], surface["l_b_m"],
+                float(t["omega0_ml_rad_s"]), int(t["onset_frame"]), float(t["cfg_window_s"]),
+                surface["anchors"], surface["end_s"], ids))
+    series = pd.concat(series, ignore_index=True)
+    summary = xs.xi_summary(series)
+    return {"xi_series": series, "xi_summary": summary,
+            "table_xi": xs.xi_strategy_table(summary)}
 
 
 def complete_trials(data: pd.DataFrame) -> pd.DataFrame:
@@ -149,14 +195,19 @@ def cmd_lateral(args) -> None:
     mos_all, decisions = lateral_tables(results, by_rule, cfg)
     if mos_all.empty:
         raise ValueError("no large leftward perturbation or quiet trial to analyse")
+    surface = read_surface(args.surface, rule, fsr) if args.surface else None
+    xi = xi_tables(results, decisions, rule, surface, cfg) if surface else {}
     mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     analyses = event_anovas(mos, cfg)
     table = lateral.summary_table(mos)
     sensitivity = start_state_table(mos_all)
     out.mkdir(parents=True, exist_ok=True)
     for name, df in {"mos": mos, "strategy_qc": decisions, **analyses, "table_6_3": table,
-                     "table_6_3_start_states": sensitivity}.items():
+                     "table_6_3_start_states": sensitivity, **xi}.items():
         write_csv_atomic(df, out / f"{name}.csv")
+    if surface:
+        surface_figure(surface["points"], surface["surface"], out / "figure_fsr_surface")
+        xi_figure(xi["xi_series"], out / "figure_xi_series")
     write_text_atomic(lateral.summary_latex(table), out / "table_6_3.tex")
     for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
         phase_figure(mos, fsr, event, out / name)
@@ -169,7 +220,8 @@ def cmd_lateral(args) -> None:
     write_json_atomic({"strategy_threshold_m": cfg["lateral"]["strategy_threshold_m"],
                        "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr),
                        "fsr_start_state": rule, "start_states_computed": rules,
-                       "lmm": cfg["lateral"]["lmm"]},
+                       "lmm": cfg["lateral"]["lmm"],
+                       "surface": str(args.surface) if args.surface else None},
                       out / "lateral_meta.json")
     print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
 
@@ -179,4 +231,8 @@ def add_parser(sub) -> None:
                        description=cmd_lateral.__doc__)
     p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
     p.add_argument("--fsr", required=True, help="continuous FSR CSV of the fsr stage (results/fsr/fsr_continuous.csv)")
+    p.add_argument("--surface", default=None,
+                   help="time-resolved FSR of the fsr stage (results/fsr/fsr_surface.csv): adds "
+                        "ξ(t) along every large leftward trial (xi_series.csv, xi_summary.csv, "
+                        "table_xi.csv, figures)")
     p.set_defaults(func=cmd_lateral)

@@ -7,8 +7,9 @@ import pandas as pd
 import pytest
 
 from stabmargin.study2 import fsr_run as cli
-from stabmargin.fsr.sweep import (continuous_fsr, fsr_chains, fsr_tasks, hof_boundary,
-                                plan_starts, run_fsr, solve_condition)
+from stabmargin.fsr.continuous import continuous_fsr
+from stabmargin.fsr.hof import hof_boundary
+from stabmargin.fsr.sweep import fsr_chains, fsr_tasks, plan_starts, run_fsr, solve_condition
 from stabmargin.fsr.guesses import resample_to_mesh
 from stabmargin.fsr.parameters import load_params
 
