@@ -83,6 +83,12 @@ def validate_config(cfg: dict, schema_path: str | Path = SCHEMA_PATH) -> dict:
         raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
                          f"{lat.get('fsr_start_state')!r} is not among fsr/surface/start_states "
                          f"{surface.get('start_states')} (ξ(t) is evaluated against its surface)")
+    own = fsr.get("subject_specific", {})
+    if fsr.get("enabled") and own.get("enabled") \
+            and lat.get("fsr_start_state") not in own.get("start_states", []):
+        raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
+                         f"{lat.get('fsr_start_state')!r} is not among "
+                         f"fsr/subject_specific/start_states {own.get('start_states')}")
     return cfg
 
 
@@ -107,6 +113,7 @@ STAGE_SECTIONS = {
     "record": ("dataset", "segment_model", "results_dir"),
     "statistics": ("statistics", "segment_model", "results_dir"),
     "lateral": ("lateral", "statistics", "segment_model", "results_dir"),
+    "fsr_bodies": ("dataset", "lateral", "segment_model", "results_dir"),
 }
 STAGE_KEY = "_stage"
 

@@ -57,6 +57,7 @@ def report_inputs():
           if config["fsr"]["enabled"] else []),
         *([f"{RESULTS}/lateral/mos.csv"] if config["fsr"]["enabled"] and HAS_PERTURBATIONS else []),
         *([f"{RESULTS}/fsr/fsr_surface.csv"] if SURFACE_CHAINS else []),
+        *([f"{RESULTS}/fsr/subjects/fsr_points.csv"] if SUBJECT_CHAINS else []),
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]
 

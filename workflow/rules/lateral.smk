@@ -1,6 +1,7 @@
 # Adjusted lateral MoS on the large leftward perturbations against the FSRs (Study 2); with the
 # time-resolved FSR (fsr.surface) also ξ(t) along every trial.
 SURFACE_FILE = [f"{RESULTS}/fsr/fsr_surface.csv"] if SURFACE_CHAINS else []
+SUBJECT_FILE = [f"{RESULTS}/fsr/subjects/fsr_continuous.csv"] if SUBJECT_CHAINS else []
 
 
 rule lateral_mos:
@@ -13,6 +14,7 @@ rule lateral_mos:
         fsr=f"{RESULTS}/fsr/fsr_continuous.csv",
         points=f"{RESULTS}/fsr/fsr_points.csv",
         surface=SURFACE_FILE,
+        subjects=SUBJECT_FILE,
     output:
         mos=f"{RESULTS}/lateral/mos.csv",
         anova=report(f"{RESULTS}/lateral/anova.csv", caption="../report/lateral_anova.rst", category="Study 2"),
@@ -29,13 +31,17 @@ rule lateral_mos:
         xi=[f"{RESULTS}/lateral/{name}" for name in ("xi_series.csv", "xi_summary.csv", "table_xi.csv",
             "figure_fsr_surface.svg", "figure_fsr_surface.pdf", "figure_xi_series.svg",
             "figure_xi_series.pdf")] if SURFACE_CHAINS else [],
+        subjects=[f"{RESULTS}/lateral/{name}.csv" for name in ("mos_subject", "subject_specific",
+                  "table_subject_specific", "strategy_effect_subject")] if SUBJECT_CHAINS else [],
     conda:
         "../envs/stabmargin.yaml"
     log:
         f"{LOGS}/lateral/mos.log",
     params:
         surface=lambda wc, input: f"--surface {input.surface[0]}" if input.surface else "",
+        subjects=lambda wc, input: f"--subjects {input.subjects[0]}" if input.subjects else "",
         code=code_version("study2", "fsr"),
     shell:
         "python -m stabmargin lateral --config {input.cfg:q} --fsr {input.fsr:q} {params.surface} "
+        "{params.subjects} "
         "> {log:q} 2>&1"

@@ -94,7 +94,12 @@ def read_model_config(path: str | Path | None = None, overrides: dict | None = N
     An override must name an existing key: a typo is an error, not a silently ignored setting.
     """
     path = Path(path or default_config_path())
-    cfg = yaml.safe_load(path.read_text())
+    return apply_overrides(yaml.safe_load(path.read_text()), overrides, path)
+
+
+def apply_overrides(cfg: dict, overrides: dict | None, path="the model file") -> dict:
+    """``cfg`` (a parsed model file, changed in place and returned) with checked dotted-path
+    overrides (see :func:`read_model_config`); ``path`` names the file in the errors."""
     for dotted, value in (overrides or {}).items():
         *parents, key = dotted.split(".")
         node = cfg

@@ -96,6 +96,16 @@ ARTEFACTS = {
     "fsr/fsr_surface.csv": ("study2", "Time-resolved FSR points",
                             "Every point of the surface: platform time, c̄, boundary ċ/ω0 (m), "
                             "solver status, iterations, starts; P1/P2 rows are the Pmid/Ppeak NLPs."),
+    "lateral/table_subject_specific.csv": ("study2", "Subject-specific FSR: change of ξ",
+                                           "ξ (cm) at P1/P2 with the generic FSR and with each "
+                                           "participant's own (mean and SD over trials), the "
+                                           "change own − generic and its largest magnitude."),
+    "lateral/strategy_effect_subject.csv": ("study2", "Subject-specific FSR: does the strategy effect survive?",
+                                            "The mixed ANOVA's strategy effect and interaction per "
+                                            "event with the generic FSR and with each participant's own."),
+    "fsr/subjects/bodies.csv": ("study2", "Subject-specific FSR: the scaled bodies",
+                                "Per participant the height, mass, trochanteric height, stance BoS "
+                                "width and ω0 that scale the six-body model."),
     "study1/qc_summary.csv": ("qc", "Trial quality control", "Gaps filled and left, onset, stepping per trial."),
     "study1/exclusions.csv": ("qc", "Exclusions", "Trials excluded from the statistics, each with its reason."),
 }
@@ -254,6 +264,18 @@ def methods_text(cfg: dict, model: SegmentModel, ocp: dict | None = None) -> lis
                 "time: its onset, P1 and P2 mapped onto the model waveform's (piecewise linear), then "
                 "the trial's own clock up to the end of the deceleration, after which the platform is "
                 "at rest (the surface's last instant).")
+        if cfg.get("fsr", {}).get("subject_specific", {}).get("enabled"):
+            paras.append(
+                "Subject-specific FSRs (beyond the thesis, which used one 1.80 m / 75 kg body): the "
+                "six-body model scaled to each participant — height and mass from the participant "
+                "sheet (every Winter length fraction scales with height, every mass, peak torque "
+                "and stiffness with mass), the legs' length from the trochanteric height the trial "
+                "chain used, the hip width from the stance BoS width before the onset (median over "
+                "the participant's large leftward trials; the model's ankles stand under its hips, "
+                "so ℓ_B = hip width + one foot width), c_z scaled with height, and the "
+                "participant's own ω0 — with S, Pmid and Ppeak solved as for the generic model "
+                "(same grid, starts and initial guesses). ξ at P1/P2 with the participant's own FSR "
+                "is compared with ξ with the generic one, and the mixed ANOVA is repeated.")
         paras.append("Modelling and solver choices that the thesis does not state (named parameters "
                      "of the model file, with the values of this run): " + "; ".join(
                          f"{text} ({value})" for text, value in fsr_choices(ocp)) + ".")

@@ -206,6 +206,20 @@ properties:
             minItems: 1
             uniqueItems: true
             default: [free]
+      subject_specific:
+        description: "Subject-specific FSRs (beyond the thesis): the six-body model scaled to each participant with a large leftward perturbation (height and mass from the participant sheet, trochanteric height and ω0 as the trial chain used them, hip width from the stance BoS width before the onset; rules in stabmargin.fsr.subjects), S, Pmid and Ppeak solved per participant, condition and rule as separate jobs (a SLURM run spreads them over nodes); the lateral analysis adds ξ at P1/P2 with the participant's own FSR beside the generic one."
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          enabled: {description: "Solve the subject-specific FSRs and compare ξ.", type: boolean, default: true}
+          start_states:
+            description: "Start-state rules of the subject-specific FSRs; the comparison uses lateral.fsr_start_state, which must be among them."
+            type: array
+            items: {enum: [free, lift_only, foot_at_rest]}
+            minItems: 1
+            uniqueItems: true
+            default: [free]
       trial_guess:
         description: "A counterbalance (fBoS) trial tried as the first initial guess of every FSR point, as the thesis did: {participant: P01, trial: left_large_1, duration_s: 1.0}; its frontal-plane posture from the perturbation onset over duration_s (default 1 s) is written to results/fsr/trial_guess.csv and resampled to each mesh. null: no trial (the FSR then does not depend on the data)."
         type: [object, "null"]

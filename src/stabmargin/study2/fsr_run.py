@@ -66,6 +66,12 @@ def add_parser(subparsers, record=None) -> argparse.ArgumentParser:
     c = sub.add_parser("combine", parents=[common], help="batch CSVs -> fsr_points + continuous")
     c.add_argument("inputs", nargs="+")
     c.add_argument("--out-dir", required=True)
+    s.add_argument("--bodies", default=None,
+                   help="subject-specific FSR: bodies.csv of `fsr bodies`; the model is scaled to "
+                        "--participant's body (stabmargin.fsr.subjects)")
+    s.add_argument("--participant", default=None, help="with --bodies: whose body")
+    from stabmargin.study2.fsr_subjects_run import add_parsers as add_subject_parsers
+    add_subject_parsers(sub, common)
     sf = sub.add_parser("surface", parents=[common],
                         help="one chain of the time-resolved FSR: an anchor instant (P1 = Pmid, "
                              "P2 = Ppeak) solved as its condition, then the instants nearer it, "
@@ -110,6 +116,8 @@ def _trial(path):
 
 
 def _cfg(args):
+    if args.fsr_command == "bodies":  # its --config is the workflow's
+        return None
     from stabmargin.fsr.parameters import load_params
     return load_params(args.config).raw
 
@@ -298,7 +306,20 @@ def run(args) -> int:
         for c, cb, b in fsr_tasks(cfg, conds):
             print(f"{c}\t{cb:g}\t{b}")
         return 0
+    if cmd == "bodies":
+        from stabmargin.study2.fsr_subjects_run import bodies_command
+        return bodies_command(args)
+    if cmd == "subjects-combine":
+        from stabmargin.study2.fsr_subjects_run import combine_subjects
+        combine_subjects(args.inputs, args.bodies, args.out_dir, cfg)
+        return 0
     if cmd == "solve":
+        if (args.bodies is None) != (args.participant is None):
+            raise ValueError("fsr solve: --bodies and --participant go together")
+        if args.bodies:
+            from stabmargin.fsr.subjects import scaled_model
+            from stabmargin.study2.fsr_subjects_run import body_of
+            cfg = scaled_model(cfg, body_of(args.bodies, args.participant), args.participant)
         cbars = [float(x) for x in args.cbar.split(",")] if args.cbar else None
         bounds = [args.bound] if args.bound else None
         if args.start_state:

@@ -13,11 +13,13 @@ from stabmargin.study2.figures import (fsr_figure, phase_figure, start_state_fig
 from stabmargin.fsr.rules import START_STATES
 
 
-def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
-                   cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame], cfg: dict,
+                   fsr_of=None, large_left_only: bool = False) -> tuple[pd.DataFrame, pd.DataFrame]:
     """ξ rows (start-state rule × trial × event × FSR model) and the per-trial strategy QC of the
     whole cohort, from the CoM of the segment model's reference variant (WFM: the thesis'
-    13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``."""
+    13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``.
+    ``fsr_of(participant, rule)``: the FSR to use instead (the subject-specific ones);
+    ``large_left_only``: no quiet-stance rows."""
     from stabmargin.kinematics.segments import SegmentModel
 
     reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
@@ -31,6 +33,7 @@ def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
             ids = {"participant": pid, "trial": t.trial}
             ts = ts_all[ts_all["trial"] == t.trial]
             for rule, fsr in fsr_by_rule.items():
+                fsr = fsr_of(pid, rule) if fsr_of else fsr
                 ids_rule = {"start_state": rule, **ids}
                 if t.condition == "perturbation" and t.magnitude == "large" and t.direction == "left":
                     r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
@@ -39,7 +42,7 @@ def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
                     rows += r
                     if rule == next(iter(fsr_by_rule)):  # the strategy does not depend on the FSR
                         decisions.append({k: v for k, v in d.items() if k != "start_state"})
-                elif t.condition == "quiet":
+                elif t.condition == "quiet" and not large_left_only:
                     rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids_rule)
     return pd.DataFrame(rows), pd.DataFrame(decisions)
 
@@ -87,6 +90,28 @@ def xi_tables(results: Path, decisions: pd.DataFrame, rule: str, surface: dict,
     summary = xs.xi_summary(series)
     return {"xi_series": series, "xi_summary": summary,
             "table_xi": xs.xi_strategy_table(summary)}
+
+
+def subject_tables(results: Path, mos: pd.DataFrame, anova: pd.DataFrame, rule: str,
+                   subjects_csv, cfg: dict) -> dict[str, pd.DataFrame]:
+    """ξ at P1/P2 with each participant's own FSR (``mos_subject``), its change against the
+    generic FSR per trial (``subject_specific``) and per event x strategy x model
+    (``table_subject_specific``), and the strategy effect of the mixed ANOVA with either FSR
+    (``strategy_effect_subject``)."""
+    from stabmargin.study2 import subject_compare as sc
+
+    own_fsr = sc.read_subject_fsrs(subjects_csv, rule)
+    missing = sorted(set(mos.loc[mos["event"] != "quiet", "participant"]) - set(own_fsr))
+    if missing:
+        raise ValueError(f"{subjects_csv}: no subject-specific FSR of participant(s) {missing}")
+    by_rule = {rule: None}
+    rows, _ = lateral_tables(results, by_rule, cfg, fsr_of=lambda pid, _rule: own_fsr[pid],
+                             large_left_only=True)
+    anova_own = event_anovas(rows, cfg)["anova"]
+    changes = sc.change_table(mos, rows)
+    return {"mos_subject": rows, "subject_specific": changes,
+            "table_subject_specific": sc.change_summary(changes),
+            "strategy_effect_subject": sc.strategy_effects(anova, anova_own)}
 
 
 def complete_trials(data: pd.DataFrame) -> pd.DataFrame:
@@ -199,11 +224,13 @@ def cmd_lateral(args) -> None:
     xi = xi_tables(results, decisions, rule, surface, cfg) if surface else {}
     mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     analyses = event_anovas(mos, cfg)
+    own = subject_tables(results, mos, analyses["anova"], rule, args.subjects, cfg) \
+        if args.subjects else {}
     table = lateral.summary_table(mos)
     sensitivity = start_state_table(mos_all)
     out.mkdir(parents=True, exist_ok=True)
     for name, df in {"mos": mos, "strategy_qc": decisions, **analyses, "table_6_3": table,
-                     "table_6_3_start_states": sensitivity, **xi}.items():
+                     "table_6_3_start_states": sensitivity, **xi, **own}.items():
         write_csv_atomic(df, out / f"{name}.csv")
     if surface:
         surface_figure(surface["points"], surface["surface"], out / "figure_fsr_surface")
@@ -221,7 +248,8 @@ def cmd_lateral(args) -> None:
                        "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr),
                        "fsr_start_state": rule, "start_states_computed": rules,
                        "lmm": cfg["lateral"]["lmm"],
-                       "surface": str(args.surface) if args.surface else None},
+                       "surface": str(args.surface) if args.surface else None,
+                       "subjects": str(args.subjects) if args.subjects else None},
                       out / "lateral_meta.json")
     print(f"lateral: {len(mos)} rows, strategies {decisions['strategy'].value_counts().to_dict()} -> {out}")
 
@@ -231,6 +259,11 @@ def add_parser(sub) -> None:
                        description=cmd_lateral.__doc__)
     p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
     p.add_argument("--fsr", required=True, help="continuous FSR CSV of the fsr stage (results/fsr/fsr_continuous.csv)")
+    p.add_argument("--subjects", default=None,
+                   help="subject-specific FSRs of the fsr stage (results/fsr/subjects/"
+                        "fsr_continuous.csv): adds ξ at P1/P2 with each participant's own FSR "
+                        "beside the generic one (mos_subject.csv, subject_specific.csv, "
+                        "table_subject_specific.csv, strategy_effect_subject.csv)")
     p.add_argument("--surface", default=None,
                    help="time-resolved FSR of the fsr stage (results/fsr/fsr_surface.csv): adds "
                         "ξ(t) along every large leftward trial (xi_series.csv, xi_summary.csv, "
