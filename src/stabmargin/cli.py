@@ -88,6 +88,28 @@ def cmd_record(args) -> None:
     print(f"{args.participant}: {len(written)} recordings -> {args.out_dir}")
 
 
+def cmd_record_xi(args) -> None:
+    """Write one rerun recording of ξ(t) per large leftward trial: its state moving against the
+    time-resolved FSR boundary at the trial's platform time (from the lateral stage's
+    xi_series.csv and the FSR stage's fsr_surface.csv)."""
+    import pandas as pd
+
+    from stabmargin.fsr.continuous import BoundarySurface
+    from stabmargin.io.tables import write_json_atomic
+    from stabmargin.viz.xi import record_xi
+
+    series = pd.read_csv(args.series)
+    rules = list(dict.fromkeys(series["start_state"]))
+    points = pd.read_csv(args.surface)
+    points = points[points["start_state"] == rules[0]]
+    surface = BoundarySurface(points, args.cbar_step)
+    out = Path(args.out_dir)
+    index = record_xi(series[series["start_state"] == rules[0]], surface,
+                      float(points["l_B_m"].dropna().iloc[0]), out)
+    write_json_atomic({"recordings": index}, out / "index.json")
+    print(f"record-xi: {len(index)} recordings -> {out}")
+
+
 def _processed_dir(cfg: dict, participant: str) -> Path:
     """Where the workflow's `process` rule writes a participant's tables."""
     return Path(cfg["results_dir"]) / "study1" / "participants" / participant
@@ -143,6 +165,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the participant's folder written by `process` (default "
                         "<results_dir>/study1/participants/<participant>)")
     p.add_argument("--out-dir", required=True, help="folder for <trial>.rrd")
+    p = add("record-xi", cmd_record_xi, "rerun recordings of ξ(t) along every large leftward "
+                                        "trial against the time-resolved FSR")
+    p.add_argument("--series", required=True, help="xi_series.csv of the lateral stage")
+    p.add_argument("--surface", required=True, help="fsr_surface.csv of the FSR stage")
+    p.add_argument("--cbar-step", type=float, default=0.01,
+                   help="c̄ grid step of the boundary (the continuous FSR's, default 0.01)")
+    p.add_argument("--out-dir", required=True, help="folder for <participant>_<trial>.rrd")
     p = add("aggregate", cmd_aggregate, "concatenate per-participant tables into study tables")
     p.add_argument("--out-dir", required=True, help="study folder, e.g. results/study1")
     p.add_argument("inputs", nargs="+", help="per-participant folders written by `process`")

@@ -248,3 +248,32 @@ def test_optional_parts_may_be_absent(tmp_path):
     entities = set(read_rows(path))
     assert "/world/platform" not in entities and not any(e.startswith("/mos") for e in entities)
     assert blueprint_views(path) == {("3D", "world")}
+
+
+def test_xi_recording_moves_the_boundary_with_the_platform_time(tmp_path):
+    """The ξ(t) recording: the state moves, the boundary drawn at each frame is the surface at
+    that frame's platform time (two instants with different boundaries: the strips differ)."""
+    import pandas as pd
+
+    from stabmargin.fsr.continuous import BoundarySurface
+    from stabmargin.viz.xi import record_xi
+
+    points = pd.DataFrame([{"platform_time_s": t, "cbar": c, "boundary_m": -0.1 - c - t,
+                            "success": True} for t in (0.0, 0.6) for c in (0.0, 0.5, 1.0)])
+    surface = BoundarySurface(points, 0.05)
+    n = 40
+    series = pd.DataFrame({"participant": "P01", "trial": "left_large_1", "strategy": "fBoS",
+                           "frame": np.arange(n) + 100, "time_s": np.arange(n) / 50,
+                           "platform_time_s": np.linspace(0, 0.6, n),
+                           "c_bar": np.linspace(0.5, 0.3, n), "l_b_m": 0.3,
+                           "xcom_velocity_m": -0.1, "xi_cm": np.linspace(5, -2, n)})
+    index = record_xi(series, surface, 0.44, tmp_path)
+    path = tmp_path / index[0]["file"]
+    verify_rrd(path)
+    rows = read_rows(path)
+    assert {"/phase/state", "/phase/boundary", "/xi/xi_cm", "/platform/time_s"} <= set(rows)
+    strips = rows["/phase/boundary"]["LineStrips3D:strips"]
+    first, last = np.array(strips[0][0]), np.array(strips[-1][0])
+    # z = boundary in BoS widths of the model: -(0.1 + c̄ + t) / 0.44 at t = 0 and t = 0.6
+    np.testing.assert_allclose(first[:, 2], -(0.1 + first[:, 1]) / 0.44, atol=1e-6)
+    np.testing.assert_allclose(last[:, 2], -(0.7 + last[:, 1]) / 0.44, atol=1e-6)

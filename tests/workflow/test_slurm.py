@@ -196,3 +196,44 @@ def test_slurm_run_matches_local_run(slurm_cluster, tmp_path):
     again = _snakemake(on_slurm, "--workflow-profile", "workflow/profiles/slurm",
                        "--configfile", CONFIG, "-n")
     assert "Nothing to be done" in again, again
+
+
+# The subject-specific FSRs through SLURM: one job per participant x condition x rule, which is
+# what a cluster spreads over nodes. A reduced cohort (2 participants, one c̄ per condition, no
+# trial guess) keeps the run short; everything the FSR jobs need upstream runs through SLURM too.
+SUBJECT_CONFIG = {"cohort": {"n_participants": 2},
+                  "fsr": {"trial_guess": None, "start_states": ["free"],
+                          "overrides": {"fsr.cbar_S": [1.0], "fsr.cbar_single": [1.0],
+                                        "fsr.cbar_perturbation": [1.0],
+                                        "fsr.starts_per_point": 1}}}
+SUBJECT_TARGETS = ("results/ci/fsr/subjects/fsr_points.csv",
+                   "results/ci/fsr/subjects/fsr_continuous.csv",
+                   "results/ci/fsr/subjects/bodies.csv")
+
+
+def test_subject_specific_fsr_jobs_on_slurm_match_the_local_run(slurm_cluster, tmp_path):
+    """What they need upstream (cohort, trial chain, bodies) runs once, locally; two copies of
+    that run then solve the subject-specific FSRs, one through SLURM, one locally."""
+    base = copy_workflow(tmp_path / "base")
+    (base / "subjects.yaml").write_text(yaml.safe_dump(SUBJECT_CONFIG))
+    config = ["--configfile", "config/config.yaml", "config/config.ci.yaml", "subjects.yaml"]
+    _snakemake(base, "results/ci/fsr/subjects/bodies.csv", "results/ci/fsr/ocp_model.resolved.yaml",
+               "--cores", "2", *config)
+    runs = {where: Path(shutil.copytree(base, tmp_path / where, symlinks=True))
+            for where in ("slurm", "local")}
+    profile = yaml.safe_load((ROOT / "workflow/profiles/slurm/config.yaml").read_text())
+    cores = min(int(profile["cores"]), _node_cpus())
+    out = _snakemake(runs["slurm"], *SUBJECT_TARGETS, "--workflow-profile",
+                     "workflow/profiles/slurm", "--cores", str(cores), *config)
+    submitted = [line for line in out.splitlines() if "has been submitted with SLURM jobid" in line]
+    # 2 participants x (S, Pmid, Ppeak) x 1 rule, each its own submission; nothing upstream again
+    assert len([s for s in submitted if "rule_fsr_subject_solve" in s]) == 6, out
+    assert not [s for s in submitted if "fsr_subject" not in s], out
+    _snakemake(runs["local"], *SUBJECT_TARGETS, "--cores", "2", *config)
+    for name in SUBJECT_TARGETS:
+        a = _normalised(pd.read_csv(runs["slurm"] / name), runs["slurm"])
+        b = _normalised(pd.read_csv(runs["local"] / name), runs["local"])
+        pd.testing.assert_frame_equal(a, b, check_exact=True, obj=name)
+    points = pd.read_csv(runs["local"] / SUBJECT_TARGETS[0])
+    assert sorted(points["participant"].unique()) == ["P01", "P02"]
+    assert set(points["condition"]) == {"S", "Pmid", "Ppeak"}

@@ -4,6 +4,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -27,6 +28,10 @@ def test_dry_run_lists_the_jobs_of_the_main_job(workdir):
     # one job per warm-start chain and start-state rule: S, Pmid, Ppeak under each of the three
     # rules, and both boundaries of S' and S'' (single support: no rule applies)
     assert re.search(r"^fsr_solve\s+13$", out, re.M), out
+    # beyond the thesis: the time-resolved FSR (one chain per anchor, rule free) and the
+    # subject-specific FSRs (10 participants x S, Pmid, Ppeak x rule free)
+    assert re.search(r"^fsr_surface_chain\s+2$", out, re.M), out
+    assert re.search(r"^fsr_subject_solve\s+30$", out, re.M), out
 
 
 def test_fsr_jobs_are_the_packages_warm_start_chains(workdir):
@@ -174,6 +179,32 @@ def test_the_time_resolved_fsr_passes_through_the_thesis_instants(reduced_run):
     assert {"xi_min_cm", "xi_min_time_s", "frames_defined"} <= set(summary.columns)
     assert (results / "lateral/figure_fsr_surface.svg").exists()
     assert (results / "lateral/figure_xi_series.svg").exists()
+    xi_recordings = sorted((results / "reports/recordings/xi").glob("*.rrd"))
+    assert len(xi_recordings) == summary[["participant", "trial"]].drop_duplicates().shape[0] == 12
+    verify_rrd(*xi_recordings)
+
+
+def test_subject_specific_fsrs_of_the_reduced_run(reduced_run):
+    """One FSR per participant (S, Pmid, Ppeak), scaled to the body in bodies.csv, and the
+    comparison tables of the lateral analysis."""
+    results = reduced_run / "results/ci"
+    bodies = pd.read_csv(results / "fsr/subjects/bodies.csv")
+    people = pd.read_csv(results / "cohort/participants.tsv", sep="\t")
+    assert list(bodies["participant"]) == list(people["participant"])
+    assert (bodies[["height_m", "mass_kg"]].to_numpy() == people[["height_m", "mass_kg"]].to_numpy()).all()
+    assert bodies["bos_width_m"].between(0.2, 0.5).all() and (bodies["n_trials"] == 4).all()
+    points = pd.read_csv(results / "fsr/subjects/fsr_points.csv")
+    assert set(points["condition"]) == {"S", "Pmid", "Ppeak"}
+    for pid, own in points.groupby("participant"):
+        body = bodies.set_index("participant").loc[pid]
+        assert np.allclose(own["l_B_m"], body["bos_width_m"]) and np.allclose(own["omega0_per_s"], body["omega0_per_s"])
+    converged = points[points["status"] == "Solve_Succeeded"]
+    assert len(converged) >= 0.8 * (points["status"] != "defined").sum()
+    assert (converged["max_violation"] < 1e-6).all()
+    for name in ("mos_subject", "subject_specific", "table_subject_specific", "strategy_effect_subject"):
+        assert (results / f"lateral/{name}.csv").exists(), name
+    effect = pd.read_csv(results / "lateral/strategy_effect_subject.csv")
+    assert set(effect["fsr"]) == {"generic", "own"}
 
 
 @pytest.mark.parametrize("change, reruns, untouched", [

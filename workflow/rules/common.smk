@@ -58,6 +58,7 @@ def report_inputs():
         *([f"{RESULTS}/lateral/mos.csv"] if config["fsr"]["enabled"] and HAS_PERTURBATIONS else []),
         *([f"{RESULTS}/fsr/fsr_surface.csv"] if SURFACE_CHAINS else []),
         *([f"{RESULTS}/fsr/subjects/fsr_points.csv"] if SUBJECT_CHAINS else []),
+        *([f"{REPORTS}/recordings/xi/index.json"] if SURFACE_CHAINS and HAS_PERTURBATIONS else []),
         *expand(f"{REPORTS}/recordings/{{participant}}/index.json", participant=PARTICIPANTS),
     ]
 

@@ -27,3 +27,26 @@ rule record_participant:
     shell:
         "python -m stabmargin record --config {input.cfg:q} --participant {wildcards.participant:q} "
         "--processed-dir {params.processed:q} --out-dir {params.out_dir:q} > {log:q} 2>&1"
+
+
+if SURFACE_CHAINS:
+
+    rule record_xi:
+        input:
+            series=f"{RESULTS}/lateral/xi_series.csv",
+            surface=f"{RESULTS}/fsr/fsr_surface.csv",
+        output:
+            f"{REPORTS}/recordings/xi/index.json",
+        conda:
+            "../envs/stabmargin.yaml"
+        log:
+            f"{LOGS}/recordings/xi.log",
+        params:
+            out_dir=lambda wc, output: Path(output[0]).parent,
+            code=code_version("fsr", "viz"),
+        resources:
+            mem_mb=2000,
+            runtime=20,
+        shell:
+            "python -m stabmargin record-xi --series {input.series:q} --surface {input.surface:q} "
+            "--out-dir {params.out_dir:q} > {log:q} 2>&1"

@@ -86,7 +86,10 @@ def xi_tables(results: Path, decisions: pd.DataFrame, rule: str, surface: dict,
                 ts_all[ts_all["trial"] == d.trial], surface["surface"], surface["l_b_m"],
                 float(t["omega0_ml_rad_s"]), int(t["onset_frame"]), float(t["cfg_window_s"]),
                 surface["anchors"], surface["end_s"], ids))
-    series = pd.concat(series, ignore_index=True)
+    series = pd.concat(series, ignore_index=True) if series else pd.DataFrame(
+        columns=["start_state", "participant", "trial", "strategy", "frame", "time_s",
+                 "platform_time_s", "event", "c_bar", "l_b_m", "xcom_velocity_m", "boundary_m",
+                 "xi_cm"])
     summary = xs.xi_summary(series)
     return {"xi_series": series, "xi_summary": summary,
             "table_xi": xs.xi_strategy_table(summary)}
