@@ -8,7 +8,8 @@ import numpy as np
 import pandas as pd
 
 from stabmargin.study2 import analysis as lateral
-from stabmargin.study2.figures import fsr_figure, phase_figure, start_state_figure
+from stabmargin.study2.figures import (fsr_figure, phase_figure, start_state_figure,
+                                       surface_figure, xi_figure)
 from stabmargin.fsr.rules import START_STATES
 
 #: why a part of Study 2 has no rows (issue 18: a study without quiet trials or platform markers)
@@ -18,11 +19,13 @@ NO_PLATFORM = ("not available: the platform's motion is not tracked (no platform
                "P1 and P2, instants of the platform velocity, cannot be found")
 
 
-def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
-                   cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame], cfg: dict,
+                   fsr_of=None, large_left_only: bool = False) -> tuple[pd.DataFrame, pd.DataFrame]:
     """ξ rows (start-state rule × trial × event × FSR model) and the per-trial strategy QC of the
     whole cohort, from the CoM of the segment model's reference variant (WFM: the thesis'
-    13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``."""
+    13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``.
+    ``fsr_of(participant, rule)``: the FSR to use instead (the subject-specific ones);
+    ``large_left_only``: no quiet-stance rows."""
     from stabmargin.kinematics.segments import SegmentModel
 
     reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
@@ -45,15 +48,87 @@ def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame],
                         decisions.append({**ids, "strategy": None, "note": NO_PLATFORM})
                     continue
                 if large_left:
-                    r, d = lateral.trial_mos_rows(ts, fsr, t.omega0_ml_rad_s, int(t.onset_frame),
+                    own = fsr_of(pid, rule) if fsr_of else fsr
+                    r, d = lateral.trial_mos_rows(ts, own, t.omega0_ml_rad_s, int(t.onset_frame),
                                                   float(t.cfg_window_s), threshold, ids_rule,
                                                   cfg["lateral"]["strategy_baseline_s"])
                     rows += r
                     if rule == next(iter(fsr_by_rule)):  # the strategy does not depend on the FSR
                         decisions.append({k: v for k, v in d.items() if k != "start_state"})
-                elif t.condition == "quiet":
+                elif t.condition == "quiet" and not large_left_only:
                     rows += lateral.quiet_mos_rows(ts, fsr, t.omega0_ml_rad_s, ids_rule)
     return pd.DataFrame(rows), pd.DataFrame(decisions)
+
+
+def read_surface(path, rule: str, fsr: pd.DataFrame) -> dict:
+    """The time-resolved FSR of start-state rule ``rule`` from ``fsr_surface.csv``: its points,
+    the interpolant (on the continuous FSR's c̄ grid, ``fsr``), the model's BoS width, the
+    anchor instants and the end of the waveform."""
+    from stabmargin.fsr.continuous import BoundarySurface
+
+    points = pd.read_csv(path)
+    points = points[points["start_state"] == rule]
+    if points.empty:
+        raise ValueError(f"{path}: no time-resolved FSR for start-state rule {rule!r}")
+    anchors = {name: float(points.loc[points["instant"] == name, "platform_time_s"].iloc[0])
+               for name in ("P1", "P2")}
+    grid = np.sort(fsr["c_bar"].unique())
+    return {"points": points, "surface": BoundarySurface(points, float(np.median(np.diff(grid)))),
+            "l_b_m": float(points["l_B_m"].dropna().iloc[0]), "anchors": anchors,
+            "end_s": float(points["platform_time_s"].max())}
+
+
+def xi_tables(results: Path, decisions: pd.DataFrame, rule: str, surface: dict,
+              cfg: dict) -> dict[str, pd.DataFrame]:
+    """ξ(t) of every large leftward trial against the time-resolved FSR (``xi_series``), its
+    minimum and time per trial (``xi_summary``) and per strategy (``table_xi``)."""
+    from stabmargin.kinematics.segments import SegmentModel
+    from stabmargin.study2 import xi_series as xs
+
+    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
+    qc = pd.read_parquet(results / "study1" / "qc.parquet").set_index(["participant", "trial"])
+    series = []
+    tracked = decisions[decisions["note"] != NO_PLATFORM] if "note" in decisions else decisions
+    for pid, trials in tracked.groupby("participant"):
+        ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
+                                 filters=[("model", "==", reference)])
+        for d in trials.itertuples():
+            t = qc.loc[(pid, d.trial)]
+            ids = {"start_state": rule, "participant": pid, "trial": d.trial,
+                   "strategy": d.strategy}
+            series.append(xs.trial_xi_series(
+                ts_all[ts_all["trial"] == d.trial], surface["surface"], surface["l_b_m"],
+                float(t["omega0_ml_rad_s"]), int(t["onset_frame"]), float(t["cfg_window_s"]),
+                surface["anchors"], surface["end_s"], ids))
+    series = pd.concat(series, ignore_index=True) if series else pd.DataFrame(
+        columns=["start_state", "participant", "trial", "strategy", "frame", "time_s",
+                 "platform_time_s", "event", "c_bar", "l_b_m", "xcom_velocity_m", "boundary_m",
+                 "xi_cm"])
+    summary = xs.xi_summary(series)
+    return {"xi_series": series, "xi_summary": summary,
+            "table_xi": xs.xi_strategy_table(summary)}
+
+
+def subject_tables(results: Path, mos: pd.DataFrame, anova: pd.DataFrame, rule: str,
+                   subjects_csv, cfg: dict) -> dict[str, pd.DataFrame]:
+    """ξ at P1/P2 with each participant's own FSR (``mos_subject``), its change against the
+    generic FSR per trial (``subject_specific``) and per event x strategy x model
+    (``table_subject_specific``), and the strategy effect of the mixed ANOVA with either FSR
+    (``strategy_effect_subject``)."""
+    from stabmargin.study2 import subject_compare as sc
+
+    own_fsr = sc.read_subject_fsrs(subjects_csv, rule)
+    missing = sorted(set(mos.loc[mos["event"] != "quiet", "participant"]) - set(own_fsr))
+    if missing:
+        raise ValueError(f"{subjects_csv}: no subject-specific FSR of participant(s) {missing}")
+    by_rule = {rule: None}
+    rows, _ = lateral_tables(results, by_rule, cfg, fsr_of=lambda pid, _rule: own_fsr[pid],
+                             large_left_only=True)
+    anova_own = event_anovas(rows, cfg)["anova"]
+    changes = sc.change_table(mos, rows)
+    return {"mos_subject": rows, "subject_specific": changes,
+            "table_subject_specific": sc.change_summary(changes),
+            "strategy_effect_subject": sc.strategy_effects(anova, anova_own)}
 
 
 def complete_trials(data: pd.DataFrame) -> pd.DataFrame:
@@ -167,8 +242,12 @@ def cmd_lateral(args) -> None:
             f": the large leftward trials ({', '.join(untracked)}) have no platform markers, "
             "and P1/P2 are instants of the platform's motion; run without the FSR stages "
             "(fsr.enabled: false) or with the platform tracked" if untracked else ""))
+    surface = read_surface(args.surface, rule, fsr) if args.surface else None
+    xi = xi_tables(results, decisions, rule, surface, cfg) if surface else {}
     mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     analyses = event_anovas(mos, cfg)
+    own = subject_tables(results, mos, analyses["anova"], rule, args.subjects, cfg) \
+        if args.subjects else {}
     table = lateral.summary_table(mos)
     has_quiet = bool((mos["event"] == "quiet").any())
     if not has_quiet:  # said in the tables the report shows, not left to an absent row
@@ -181,8 +260,11 @@ def cmd_lateral(args) -> None:
     sensitivity = start_state_table(mos_all)
     out.mkdir(parents=True, exist_ok=True)
     for name, df in {"mos": mos, "strategy_qc": decisions, **analyses, "table_6_3": table,
-                     "table_6_3_start_states": sensitivity}.items():
+                     "table_6_3_start_states": sensitivity, **xi, **own}.items():
         write_csv_atomic(df, out / f"{name}.csv")
+    if surface:
+        surface_figure(surface["points"], surface["surface"], out / "figure_fsr_surface")
+        xi_figure(xi["xi_series"], out / "figure_xi_series")
     write_text_atomic(lateral.summary_latex(table), out / "table_6_3.tex")
     for event, name in (("P1", "figure_6_4"), ("P2", "figure_6_6")):
         phase_figure(mos, fsr, event, out / name)
@@ -196,7 +278,9 @@ def cmd_lateral(args) -> None:
                        "outlier_rule": cfg["lateral"]["outlier_rule"], "fsr": str(args.fsr),
                        "fsr_start_state": rule, "start_states_computed": rules,
                        "lmm": cfg["lateral"]["lmm"],
-                       "quiet_stance": "available" if has_quiet else NO_QUIET},
+                       "quiet_stance": "available" if has_quiet else NO_QUIET,
+                       "surface": str(args.surface) if args.surface else None,
+                       "subjects": str(args.subjects) if args.subjects else None},
                       out / "lateral_meta.json")
     strategies = decisions["strategy"].value_counts().to_dict() if len(decisions) else {}
     print(f"lateral: {len(mos)} rows, strategies {strategies} -> {out}")
@@ -207,4 +291,13 @@ def add_parser(sub) -> None:
                        description=cmd_lateral.__doc__)
     p.add_argument("--config", default="config/config.yaml", help="workflow configuration (YAML)")
     p.add_argument("--fsr", required=True, help="continuous FSR CSV of the fsr stage (results/fsr/fsr_continuous.csv)")
+    p.add_argument("--subjects", default=None,
+                   help="subject-specific FSRs of the fsr stage (results/fsr/subjects/"
+                        "fsr_continuous.csv): adds ξ at P1/P2 with each participant's own FSR "
+                        "beside the generic one (mos_subject.csv, subject_specific.csv, "
+                        "table_subject_specific.csv, strategy_effect_subject.csv)")
+    p.add_argument("--surface", default=None,
+                   help="time-resolved FSR of the fsr stage (results/fsr/fsr_surface.csv): adds "
+                        "ξ(t) along every large leftward trial (xi_series.csv, xi_summary.csv, "
+                        "table_xi.csv, figures)")
     p.set_defaults(func=cmd_lateral)
