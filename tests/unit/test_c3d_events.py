@@ -171,7 +171,7 @@ def test_event_frames_of_a_real_vicon_file_match_its_kinematics(root):
 def test_methods_text_states_the_events_and_the_velocity_frame(root):
     from stabmargin.config import validate_config
     from stabmargin.kinematics.segments import SegmentModel
-    from stabmargin.report.build import methods_text
+    from stabmargin.report.methods import methods_text
 
     model = SegmentModel.from_yaml(root / "config/segment_models/winter_variants.yaml")
     cfg = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()))

@@ -226,7 +226,7 @@ def test_process_writes_plate_rows_only_for_trials_with_plates(root, tmp_path, m
 def test_the_methods_text_states_the_force_plate_settings(root):
     from stabmargin.config import validate_config
     from stabmargin.kinematics.segments import SegmentModel
-    from stabmargin.report.build import methods_text
+    from stabmargin.report.methods import methods_text
 
     model = SegmentModel.from_yaml(root / "config/segment_models/winter_variants.yaml")
     cfg = validate_config({"force_plates": {"cutoff_hz": 8.0, "cop_threshold_n": 30.0}})

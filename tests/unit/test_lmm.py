@@ -222,7 +222,7 @@ def test_lateral_stage_writes_the_model_beside_the_anova_for_every_event():
 
 def test_methods_text_names_the_fit_and_the_post_hoc_family():
     from stabmargin.config import schema_defaults
-    from stabmargin.report.build import lateral_statistics_text
+    from stabmargin.report.methods import lateral_statistics_text
 
     cfg = {"statistics": schema_defaults("statistics"), "lateral": schema_defaults("lateral")}
     reml = lateral_statistics_text(cfg)

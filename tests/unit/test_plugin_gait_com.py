@@ -179,7 +179,7 @@ def test_plug_in_gait_joint_centres_equal_vicons(root, setup, trial):
 
 def test_the_methods_text_states_the_plug_in_gait_model_only_where_it_is_used(root):
     from stabmargin.config import load_config
-    from stabmargin.report.build import methods_text
+    from stabmargin.report.methods import methods_text
     for config, expected in (("config.plugin_gait.yaml", True), ("config.yaml", False)):
         cfg = load_config(root / "config" / config)
         text = " ".join(methods_text(cfg, SegmentModel.from_yaml(root / cfg["segment_model"])))

@@ -11,7 +11,7 @@ import yaml
 
 from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.config import validate_config
-from stabmargin.report.build import methods_text
+from stabmargin.report.methods import methods_text
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
