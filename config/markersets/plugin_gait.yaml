@@ -1,6 +1,7 @@
 # Vicon Plug-in Gait full-body marker set. Hip joint centres by the Harrington et al. (2007)
-# regression from ASIS/PSIS; knee and ankle centres are the lateral markers moved medially by half
-# a typical joint width; shoulder centres are the acromion markers moved toward the elbow; wrist
+# regression from ASIS/PSIS; knee and ankle centres by Plug-in Gait's chord function where the
+# subject's widths are known, else the lateral markers moved medially by half a typical joint
+# width; shoulder centres are the acromion markers moved toward the elbow; wrist
 # centres the midpoint of the wrist bar (the Winter variants' landmarks). The `pig_*` landmarks are
 # Plug-in Gait's own joint centres from the subject's measurements (segment_models/plugin_gait.yaml).
 name: plugin_gait
@@ -23,10 +24,25 @@ landmarks:
   elbow_right:    {offset: {from: RELB, toward: LELB, distance_m: 0.035}}
   wrist_left:     {midpoint: [LWRA, LWRB]}
   wrist_right:    {midpoint: [RWRA, RWRB]}
-  knee_left:      {offset: {from: LKNE, toward: RKNE, distance_m: 0.05}}
-  knee_right:     {offset: {from: RKNE, toward: LKNE, distance_m: 0.05}}
-  ankle_left:     {offset: {from: LANK, toward: RANK, distance_m: 0.035}}
-  ankle_right:    {offset: {from: RANK, toward: LANK, distance_m: 0.035}}
+  # knee and ankle centres: Plug-in Gait's chord function where the subject's knee/ankle widths
+  # (and marker diameter) are known (sheet or C3D PROCESSING), else the lateral marker moved
+  # medially by half a typical joint width
+  knee_left:
+    alternatives:
+      - {plugin_gait: knee_left}
+      - {offset: {from: LKNE, toward: RKNE, distance_m: 0.05}}
+  knee_right:
+    alternatives:
+      - {plugin_gait: knee_right}
+      - {offset: {from: RKNE, toward: LKNE, distance_m: 0.05}}
+  ankle_left:
+    alternatives:
+      - {plugin_gait: ankle_left}
+      - {offset: {from: LANK, toward: RANK, distance_m: 0.035}}
+  ankle_right:
+    alternatives:
+      - {plugin_gait: ankle_right}
+      - {offset: {from: RANK, toward: LANK, distance_m: 0.035}}
   # Vicon Plug-in Gait's own points (kinematics/plugin_gait.py; they need the subject's
   # measurements: participant sheet or the C3D PROCESSING group), for segment_models/plugin_gait.yaml
   pig_pelvis_origin:   {plugin_gait: pelvis_origin}

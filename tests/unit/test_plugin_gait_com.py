@@ -185,3 +185,23 @@ def test_the_methods_text_states_the_plug_in_gait_model_only_where_it_is_used(ro
         text = " ".join(methods_text(cfg, SegmentModel.from_yaml(root / cfg["segment_model"])))
         assert ("Davis et al. (1991)" in text) is expected, config
         assert "leg_length_m" in text
+
+
+def test_the_winter_variants_knee_and_ankle_use_the_subjects_widths_where_known(root):
+    """The Plug-in Gait marker set's knee/ankle centres (those of WFM, NAr, HTP): Plug-in Gait's
+    chord-function centres where the subject's widths and marker diameter are known, the fixed
+    medial offsets of the lateral markers where they are not."""
+    trial = "data/real/pycgm/Movement_trial.c3d"
+    ms = MarkerSet.from_yaml(root / "config/markersets/plugin_gait.yaml")
+    data = read_c3d(root / trial, markers=ms.referenced_markers())
+    known = LandmarkResolver(ms, data, subject=subject(root, trial))
+    unknown = LandmarkResolver(ms, data, subject={})
+    for joint, lateral, medial_to, offset_m in (("knee", "LKNE", "RKNE", 0.05),
+                                                ("ankle", "LANK", "RANK", 0.035)):
+        np.testing.assert_array_equal(known(f"{joint}_left"), known(f"pig_{joint}_left"))
+        a, b = data.marker(lateral), data.marker(medial_to)
+        direction = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
+        np.testing.assert_allclose(unknown(f"{joint}_left"), a + offset_m * direction, atol=1e-12)
+        moved = np.nanmedian(np.linalg.norm(known(f"{joint}_left") - unknown(f"{joint}_left"), axis=1))
+        print(f"{joint}: chord-function centre {1000 * moved:.1f} mm from the fixed offset's")
+        assert moved > 1e-3
