@@ -15,8 +15,10 @@ from helpers.sandbox import copy_workflow
 from .conftest import BIN, ENV, snakemake
 
 ARGS = ("--cores", "2", "--configfile", "config/config.yaml", "config/config.ci.yaml")
-# differ by design: wall times (kept out of the result tables), the report's generation time, logs
-VOLATILE = ("logs/", "reports/index.html", "fsr/fsr_timing.csv", "fsr/batches/")
+# differ by design: wall times (the batches and *_timing.csv: kept out of the result tables), the
+# report's generation time, logs
+VOLATILE = ("logs/", "reports/index.html", "_timing.csv", "fsr/batches/", "fsr/surface/",
+            "fsr/subjects/batches/")
 
 
 def outputs(workdir: Path) -> dict[str, Path]:

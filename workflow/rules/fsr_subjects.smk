@@ -43,7 +43,7 @@ rule fsr_subject_solve:
         bodies=rules.fsr_subject_bodies.output[0],
         trial_guess=[f"{RESULTS}/fsr/trial_guess.csv"] if TRIAL_GUESS else [],
     output:
-        f"{RESULTS}/fsr/subjects/{{participant}}/{{subject_chain}}.csv",
+        f"{RESULTS}/fsr/subjects/batches/{{participant}}/{{subject_chain}}.csv",
     conda:
         "../envs/stabmargin.yaml"
     log:
@@ -68,7 +68,7 @@ rule fsr_subject_combine:
     input:
         model=rules.fsr_model.output[0],
         bodies=rules.fsr_subject_bodies.output[0],
-        batches=expand(f"{RESULTS}/fsr/subjects/{{participant}}/{{subject_chain}}.csv",
+        batches=expand(f"{RESULTS}/fsr/subjects/batches/{{participant}}/{{subject_chain}}.csv",
                        participant=SUBJECT_PARTICIPANTS, subject_chain=SUBJECT_CHAINS),
     output:
         points=report(f"{RESULTS}/fsr/subjects/fsr_points.csv", caption="../report/fsr_subjects.rst", category="Study 2"),
