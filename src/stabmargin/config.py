@@ -73,22 +73,14 @@ def validate_config(cfg: dict, schema_path: str | Path = SCHEMA_PATH) -> dict:
                          "must rise (the fit runs from the first fraction of the peak speed to "
                          "the second)")
     fsr, lat = cfg.get("fsr", {}), cfg.get("lateral", {})
-    if fsr.get("enabled") and lat.get("fsr_start_state") not in fsr.get("start_states", []):
-        raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
-                         f"{lat.get('fsr_start_state')!r} is not among fsr/start_states "
-                         f"{fsr.get('start_states')}")
-    surface = fsr.get("surface", {})
-    if fsr.get("enabled") and surface.get("enabled") \
-            and lat.get("fsr_start_state") not in surface.get("start_states", []):
-        raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
-                         f"{lat.get('fsr_start_state')!r} is not among fsr/surface/start_states "
-                         f"{surface.get('start_states')} (ξ(t) is evaluated against its surface)")
-    own = fsr.get("subject_specific", {})
-    if fsr.get("enabled") and own.get("enabled") \
-            and lat.get("fsr_start_state") not in own.get("start_states", []):
-        raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: "
-                         f"{lat.get('fsr_start_state')!r} is not among "
-                         f"fsr/subject_specific/start_states {own.get('start_states')}")
+    used = lat.get("fsr_start_state")
+    # the lateral analysis reads its rule's FSR, surface (ξ(t)) and subject-specific FSRs
+    for where, section in (("fsr", fsr), ("fsr/surface", fsr.get("surface", {})),
+                           ("fsr/subject_specific", fsr.get("subject_specific", {}))):
+        if fsr.get("enabled") and section.get("enabled", True) \
+                and used not in section.get("start_states", []):
+            raise ValueError(f"invalid configuration:\n  lateral/fsr_start_state: {used!r} is not "
+                             f"among {where}/start_states {section.get('start_states')}")
     return cfg
 
 

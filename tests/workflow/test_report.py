@@ -18,6 +18,19 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
                   "--enable-logging=stderr", "--v=0"]
 
 
+def chromium_screenshot(index, shot) -> None:
+    """Open ``index`` (an HTML file) in headless Chromium and screenshot it to ``shot``; fails on
+    any console message (a script error, a missing resource) or an empty page."""
+    chromium = shutil.which("chromium")
+    assert chromium, "Debian's chromium is needed for this test (`apt-get install chromium`; .ci/run installs it)"
+    result = subprocess.run([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={tempfile.mkdtemp()}",
+                             "--window-size=1200,2000", f"--screenshot={shot}", index.as_uri()],
+                            capture_output=True, text=True, timeout=120)
+    console = [line for line in result.stderr.splitlines() if ":CONSOLE" in line]
+    assert not console, console
+    assert shot.is_file() and shot.stat().st_size > 10_000
+
+
 class Links(HTMLParser):
     def __init__(self):
         super().__init__()
@@ -46,8 +59,6 @@ def test_methods_text_follows_the_configuration(root):
 @pytest.mark.parametrize("run, index_path", [("reduced_run", "results/ci/reports/index.html"),
                                              ("pig_run", "reports/plugin_gait/index.html")])
 def test_report_opens_without_console_errors_or_broken_links(run, index_path, request, tmp_path):
-    chromium = shutil.which("chromium")
-    assert chromium, "Debian's chromium is needed for this test (`apt-get install chromium`; .ci/run installs it)"
     workdir = request.getfixturevalue(run)
     index = workdir / index_path
     page = index.read_text()
@@ -60,10 +71,5 @@ def test_report_opens_without_console_errors_or_broken_links(run, index_path, re
     anchors = set(re.findall(r'id="([^"]+)"', page))
     assert all(t[1:] in anchors for t in parser.targets if t.startswith("#"))
     shot = tmp_path / "report.png"
-    result = subprocess.run([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={tempfile.mkdtemp()}",
-                             "--window-size=1200,2000", f"--screenshot={shot}", index.as_uri()],
-                            capture_output=True, text=True, timeout=120)
-    console = [line for line in result.stderr.splitlines() if ":CONSOLE" in line]
-    assert not console, console
-    assert shot.is_file() and shot.stat().st_size > 10_000
+    chromium_screenshot(index, shot)
     shutil.copy(shot, workdir / "report-screenshot.png")

@@ -4,8 +4,6 @@ markers, no quiet-stance trial, the onset given as a C3D event (P01) or in the t
 (P02, P03), the CoM velocity in the lab frame, FSR off. Its run is its own (module fixture,
 its own xdist group: tests/conftest.py), in its own folders."""
 import shutil
-import subprocess
-import tempfile
 
 import pandas as pd
 import pytest
@@ -15,7 +13,7 @@ from helpers.sandbox import copy_workflow
 from helpers.vendor import vendor_copy
 
 from .conftest import snakemake
-from .test_report import CHROMIUM_FLAGS
+from .test_report import chromium_screenshot
 
 PARTICIPANTS = ("P01", "P02", "P03")
 EVENT = "Platform Onset"
@@ -110,12 +108,4 @@ def test_the_vendor_report_opens_in_chromium(vendor_run, tmp_path):
     index = workdir / "reports/vendor/index.html"
     page = index.read_text()
     assert "stability.velocity_frame: lab" in page and "EVENT group" in page
-    chromium = shutil.which("chromium")
-    assert chromium, "Debian's chromium is needed for this test (`apt-get install chromium`)"
-    shot = tmp_path / "report.png"
-    result = subprocess.run([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={tempfile.mkdtemp()}",
-                             "--window-size=1200,2000", f"--screenshot={shot}", index.as_uri()],
-                            capture_output=True, text=True, timeout=120)
-    console = [line for line in result.stderr.splitlines() if ":CONSOLE" in line]
-    assert not console, console
-    assert shot.is_file() and shot.stat().st_size > 10_000
+    chromium_screenshot(index, tmp_path / "report.png")

@@ -15,8 +15,8 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from stabmargin.viz.rerun_common import (atomic_recording, checked_shape, entity_part,
-                                         model_color, send_points, send_scalars, send_segment,
-                                         split_on_nan, time_columns)
+                                         front_eye, frontal_points, model_color, send_points,
+                                         send_scalars, send_segment, split_on_nan, time_columns)
 
 APPLICATION_ID = "stabmargin_fsr"
 
@@ -28,29 +28,14 @@ SIX_BODY_LINKS: tuple[tuple[str, str], ...] = (
     ("right_hip", "trunk_top"), ("left_hip", "trunk_top"))
 
 
-def _plane(y: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """Frontal-plane coordinates (n,) and (n,) -> 3D points (n, 3) at x = 0."""
-    y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
-    return np.column_stack([np.zeros(y.shape[0]), y, z])
-
-
-def _front_eye(points: np.ndarray) -> rrb.EyeControls3D:
-    """Camera on +x looking at the centre of ``points`` (m, 3), far enough to see them all."""
-    finite = points[np.isfinite(points).all(axis=1)]
-    centre = finite.mean(axis=0) if len(finite) else np.zeros(3)
-    extent = float(np.ptp(finite, axis=0).max()) if len(finite) else 1.0
-    return rrb.EyeControls3D(position=centre + [2.0 * max(extent, 1e-3), 0, 0],
-                             look_target=centre, eye_up=(0, 0, 1))
-
-
 def _blueprint(model_pts: np.ndarray, phase_pts: np.ndarray) -> rrb.Blueprint:
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.Spatial3DView(origin="model", name="Six-body model (frontal plane, m)",
-                                  eye_controls=_front_eye(model_pts)),
+                                  eye_controls=front_eye(model_pts)),
                 rrb.Spatial3DView(origin="phase/plane", name="Phase plane vs FSR (y: position, z: velocity)",
-                                  eye_controls=_front_eye(phase_pts))),
+                                  eye_controls=front_eye(phase_pts))),
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="torques", name="Joint torques (N·m)"),
                 rrb.TimeSeriesView(origin="phase/series", name="Phase coordinates")),
@@ -138,18 +123,18 @@ def write_fsr_recording(path: str | Path, *, time_s: np.ndarray,
     """
     time_s = checked_shape("time_s", time_s, None, ())
     n = time_s.shape[0]
-    points = {k: _plane(*checked_shape(f"body_points_m[{k}]", v, n, (2,)).T) for k, v in body_points_m.items()}
+    points = {k: frontal_points(*checked_shape(f"body_points_m[{k}]", v, n, (2,)).T) for k, v in body_points_m.items()}
     unknown = sorted({p for link in links for p in link} - set(points))
     if unknown:
         raise ValueError(f"links name points not in body_points_m: {unknown}")
-    com = _plane(*checked_shape("com_m", com_m, n, (2,)).T)
+    com = frontal_points(*checked_shape("com_m", com_m, n, (2,)).T)
     cop = np.asarray(cop_m, float)
-    cop = _plane(checked_shape("cop_m", cop, n, ()), 0.0) if cop.ndim == 1 else _plane(
+    cop = frontal_points(checked_shape("cop_m", cop, n, ()), 0.0) if cop.ndim == 1 else frontal_points(
         *checked_shape("cop_m", cop, n, (2,)).T)
     torques = {k: checked_shape(f"joint_torques_nm[{k}]", v, n, ()) for k, v in joint_torques_nm.items()}
-    path_pts = _plane(*(checked_shape("phase_path", a, n, ()) for a in phase_path))
+    path_pts = frontal_points(*(checked_shape("phase_path", a, n, ()) for a in phase_path))
     bx, bv = (np.asarray(a, float) for a in fsr_boundary)
-    boundary = _plane(checked_shape("fsr_boundary", bx, None, ()), checked_shape("fsr_boundary", bv, len(bx), ()))
+    boundary = frontal_points(checked_shape("fsr_boundary", bx, None, ()), checked_shape("fsr_boundary", bv, len(bx), ()))
 
     model_pts = np.vstack([*points.values(), com]) if points else com
     blueprint = _blueprint(model_pts, np.vstack([boundary, path_pts]))

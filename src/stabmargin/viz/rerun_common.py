@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 import rerun as rr
+import rerun.blueprint as rrb
 
 # One palette for all per-model items, so that a model keeps its colour across
 # the 3D view and the MoS plots (RGB, 0-255).
@@ -204,3 +205,18 @@ def closed_polygons(poly_m: np.ndarray) -> list[np.ndarray | None]:
         v = frame[valid_rows(frame)]
         strips.append(np.vstack([v, v[:1]]) if len(v) >= 3 else None)
     return strips
+
+
+def frontal_points(y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Frontal-plane coordinates (n,) and (n,) -> 3D points (n, 3) at x = 0."""
+    y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
+    return np.column_stack([np.zeros(y.shape[0]), y, z])
+
+
+def front_eye(points: np.ndarray) -> rrb.EyeControls3D:
+    """Camera on +x looking at the centre of ``points`` (m, 3), far enough to see them all."""
+    finite = points[np.isfinite(points).all(axis=1)]
+    centre = finite.mean(axis=0) if len(finite) else np.zeros(3)
+    extent = float(np.ptp(finite, axis=0).max()) if len(finite) else 1.0
+    return rrb.EyeControls3D(position=centre + [2.0 * max(extent, 1e-3), 0, 0],
+                             look_target=centre, eye_up=(0, 0, 1))

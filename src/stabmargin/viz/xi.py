@@ -13,24 +13,15 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from stabmargin.viz.rerun_common import (atomic_recording, checked_shape, model_color,
-                                         send_points, send_scalars, send_strips, split_on_nan,
-                                         time_columns)
+from stabmargin.viz.rerun_common import (atomic_recording, checked_shape, front_eye,
+                                         frontal_points, model_color, send_points, send_scalars,
+                                         send_strips, split_on_nan, time_columns)
 
 APPLICATION_ID = "stabmargin_xi"
 
 
-def _plane(y: np.ndarray, z: np.ndarray) -> np.ndarray:
-    y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
-    return np.column_stack([np.zeros(y.shape[0]), y, z])
-
-
 def _blueprint(points: np.ndarray) -> rrb.Blueprint:
-    finite = points[np.isfinite(points).all(axis=1)]
-    centre = finite.mean(axis=0) if len(finite) else np.zeros(3)
-    extent = float(np.ptp(finite, axis=0).max()) if len(finite) else 1.0
-    eye = rrb.EyeControls3D(position=centre + [2.0 * max(extent, 1e-3), 0, 0],
-                            look_target=centre, eye_up=(0, 0, 1))
+    eye = front_eye(points)
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(origin="phase", name="State vs time-resolved FSR "
@@ -66,10 +57,10 @@ def write_xi_recording(path: str | Path, *, frames: np.ndarray, time_s: np.ndarr
         checked_shape(name, a, n, ())
     grid = checked_shape("boundary_cbar", boundary_cbar, None, ())
     bound = checked_shape("boundary_bos_widths", boundary_bos_widths, n, (len(grid),))
-    state = _plane(c_bar, velocity_bos_widths)
-    strips = [max(split_on_nan(_plane(grid, row)), key=len, default=None) for row in bound]
+    state = frontal_points(c_bar, velocity_bos_widths)
+    strips = [max(split_on_nan(frontal_points(grid, row)), key=len, default=None) for row in bound]
     index = time_columns(frames, time_s)
-    blueprint = _blueprint(np.vstack([state, _plane(grid, np.nanmin(bound, axis=0))]))
+    blueprint = _blueprint(np.vstack([state, frontal_points(grid, np.nanmin(bound, axis=0))]))
     with atomic_recording(path, application_id=APPLICATION_ID, blueprint=blueprint,
                           recording_id=recording_id, name=label) as rec:
         rec.log("phase", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True, strict=True)
