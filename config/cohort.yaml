@@ -26,6 +26,13 @@ anthropometry:                   # thesis cohort: 5 F / 5 M, 22.5 ± 1.78 y
   height_m: {F: {mean: 1.65, sd: 0.06}, M: {mean: 1.77, sd: 0.06}}
   bmi: {mean: 24.6, sd: 2.5}
   stance_width_extra_m: {min: 0.02, max: 0.07}   # ankle separation beyond hip-centre width
+  # Body definition of the simulator (truth CoM, dynamics): de Leva (1996) J Biomech 29:1223,
+  # Table 4, sex-specific — not the pipeline's Winter table (src/stabmargin/cohort/anthropometry.py).
+  # True hip joint centre minus Harrington et al.'s (2007) prediction, normal per axis and side
+  # (pelvis frame), zero mean. SD 7.7 mm per axis gives a mean 3-D error of 12.3 mm, the error
+  # Mantovani et al. (2016, Gait Posture 44:48, CT, n = 67) report for Harrington's regression
+  # (12.3 ± 5.9 mm); Hara et al. (2016, Sci Rep 6:37707) report 15-30 mm for regressions generally.
+  hjc_error_sd_m: 0.0077
 controller:
   delay_s: {mean: 0.10, sd: 0.010}               # sensorimotor delay, per participant
   delay_trial_jitter_s: 0.006
@@ -39,8 +46,24 @@ controller:
     hip_kd_mgd_s: 0.10
     hip_kpas_mgd: 2.0
     hip_bpas_nms: 30.0
-    noise_nm: {ankle: 1.6, hip: 0.8}             # Ornstein-Uhlenbeck disturbance torques
+    noise_nm: {ankle: 1.6, hip: 0.8, shoulder: 0.1}   # Ornstein-Uhlenbeck disturbance torques
     noise_tau_s: 0.25
+    # per participant: intrinsic (undelayed) ankle stiffness ankle_kpas_mgh × exp(N(0, log_sd)),
+    # clipped to [min, max]; between-subject CV of intrinsic ankle stiffness ≈ 25 % (Loram &
+    # Lakie 2002, J Physiol 545:1041: 91 ± 23 % of mgh). The delayed active gains are not varied:
+    # scaled down by 0.8 they no longer hold some bodies up (a closed-loop limit, not physiology).
+    stiffness_scale: {log_sd: 0.25, min: 0.5, max: 1.6}
+    # Hip strategy (Horak & Nashner 1986, J Neurophysiol 55:1369): trunk and legs counter-rotate
+    # about the hips; a triggered response to the platform velocity one delay earlier. Weight per
+    # sagittal trial w = clip(preference × v_peak / reference_velocity, 0, 1) (0 in ML trials);
+    # the mix grows with perturbation velocity (Runge et al. 1999, Gait Posture 10:161: hip
+    # torques grow with platform velocity, mixed strategies in most young adults).
+    hip_strategy:
+      preference: {min: 0.2, max: 0.9}           # uniform per participant (assumed spread)
+      reference_velocity_mps: 0.30
+      gain_rad_per_mps: 0.4                      # hip reference shift per m/s of platform velocity
+      limit_rad: 0.30
+      ankle_relief: 0.2                          # ankle active gains × (1 − 0.2 w)
   frontal:
     ankle_kp_mgh: 0.45
     ankle_kd_mgh_s: 0.2
@@ -78,11 +101,16 @@ controller:
       kp_nm_per_rad: 300.0
       kd_nms: 30.0
     baumgarte_per_s: 30.0
-arms:
-  natural_hz: 1.2                                # closed-loop shoulder response
+arms:                                            # sagittal arms: a link of the dynamics
+  natural_hz: 1.2                                # shoulder servo (closed loop about the shoulder)
   damping_ratio: 0.7
-  flex_gain_rad_per_mps: 0.9                     # flexion per m/s of delayed CoM velocity (AP)
-  abd_gain_rad_per_mps: 0.8                      # abduction per m/s of ML CoM velocity
+  # per participant: flexion per m/s of the CoM velocity relative to the platform, and the
+  # arm's reaction delay (shoulder-muscle onsets ≈ 90-140 ms after platform onset in young
+  # adults, McIlroy & Maki 1995, Neurosci Lett 184:177)
+  flex_gain_rad_per_mps: {mean: 0.9, sd: 0.25}
+  delay_s: {mean: 0.11, sd: 0.015}
+  abd_gain_rad_per_mps: 0.8                      # abduction per m/s of ML CoM velocity (frontal:
+                                                 # still a kinematic overlay)
   elbow_rad: {mean: 0.25, sd: 0.05}
 artefacts:
   noise_sd_m: 0.0006                             # per axis (≈1 mm 3-D)

@@ -1,7 +1,8 @@
-"""Arm responses: each shoulder angle is a damped second-order system (the linearised arm
-pendulum closed by shoulder feedback) driven by a delayed command proportional to the CoM
-velocity relative to the platform and by the shoulder's own acceleration (the arm lags behind
-an accelerating shoulder).
+"""Frontal arm responses (abduction) as a kinematic overlay; sagittal arm swing is a link of
+the sagittal dynamics (``dynamics.simulate_sagittal``). Each abduction angle is a damped
+second-order system (the linearised arm pendulum closed by shoulder feedback) driven by a
+delayed command proportional to the CoM velocity relative to the platform and by the
+shoulder's own acceleration (the arm lags behind an accelerating shoulder).
 
     α̈ + 2ζω α̇ + ω² α = ω² (α0 + G · v_CoM(t − d)) − a_shoulder / ℓ_c
 
@@ -31,10 +32,9 @@ def _delay(x: np.ndarray, frames: int) -> np.ndarray:
     return np.concatenate([np.repeat(x[:1], frames, axis=0), x[:-frames or None]], axis=0)
 
 
-def arm_angles(com_vel_rel: np.ndarray, shoulder_acc: dict, cfg: dict, rate_hz: float,
-               delay_frames: int, arm_com_m: float, rest_abd: float = 0.05
-               ) -> tuple[dict, dict]:
-    """Shoulder flexion and abduction (rad) of both arms.
+def arm_abduction(com_vel_rel: np.ndarray, shoulder_acc: dict, cfg: dict, rate_hz: float,
+                  delay_frames: int, arm_com_m: float, rest_abd: float = 0.05) -> dict:
+    """Shoulder abduction (rad, outward positive) of both arms.
 
     Parameters
     ----------
@@ -45,16 +45,13 @@ def arm_angles(com_vel_rel: np.ndarray, shoulder_acc: dict, cfg: dict, rate_hz: 
 
     Returns
     -------
-    flex, abd : side -> (n,) angles.
+    side -> (n,) abduction angles.
     """
     (bt, at), (ba, aa) = _filters(cfg["natural_hz"], cfg["damping_ratio"], rate_hz)
     v = _delay(com_vel_rel, delay_frames)
-    flex, abd = {}, {}
+    abd = {}
     for side, sign in (("left", 1.0), ("right", -1.0)):
-        acc = shoulder_acc[side]
-        cmd_flex = cfg["flex_gain_rad_per_mps"] * v[:, 0]
         cmd_abd = rest_abd + cfg["abd_gain_rad_per_mps"] * np.clip(-sign * v[:, 1], 0, None)
-        flex[side] = second_order(cmd_flex, bt, at) - second_order(acc[:, 0], ba, aa) / arm_com_m
         abd[side] = (second_order(cmd_abd, bt, at)
-                     - sign * second_order(acc[:, 1], ba, aa) / arm_com_m)
-    return flex, abd
+                     - sign * second_order(shoulder_acc[side][:, 1], ba, aa) / arm_com_m)
+    return abd

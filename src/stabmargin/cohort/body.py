@@ -1,8 +1,9 @@
 """Participant anthropometry scaled with Winter's proportions (Winter 2009, Fig. 4.1).
 
-All lengths are fractions of standing height H unless stated; the pelvis marker geometry is
-chosen so that Harrington et al.'s (2007) regression returns the skeleton's hip joint centres
-exactly (noise-free markers), which is what makes the pipeline's hip centres testable.
+All lengths are fractions of standing height H unless stated. The pelvis marker geometry is
+Harrington et al.'s (2007) regression inverted and then displaced by the participant's own
+error of that regression (``hjc_error_m``), so that the pipeline's hip joint centres carry the
+error the regression has in people (see ``config/cohort.yaml`` and ``docs/cohort.md``).
 """
 from __future__ import annotations
 
@@ -20,13 +21,6 @@ PROPORTIONS = {
     "trochanter_offset": 0.048,
 }
 
-#: Radius of gyration about the segment CoM as a fraction of segment length (Winter 2009 T4.1).
-GYRATION = {"head": 0.495, "trunk_1": 0.30, "trunk_2_3": 0.30, "trunk_4": 0.30, "pelvis": 0.30,
-            "upper_arm_left": 0.322, "upper_arm_right": 0.322, "forearm_hand_left": 0.468,
-            "forearm_hand_right": 0.468, "thigh_left": 0.323, "thigh_right": 0.323,
-            "shank_foot_left": 0.416, "shank_foot_right": 0.416}
-
-
 @dataclass(frozen=True)
 class Body:
     """Geometry of one participant (SI units).
@@ -41,6 +35,11 @@ class Body:
     height_m: float
     mass_kg: float
     stance_width_m: float
+    sex: str = "M"
+    #: True hip joint centres minus Harrington's prediction, in the pelvis frame (m): the common
+    #: part (forward, left, up) of both sides and the error of the inter-HJC width.
+    hjc_error_m: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    elbow_rad: float = 0.2
 
     def length(self, key: str) -> float:
         """A Winter length (m) by its ``PROPORTIONS`` key."""
@@ -48,8 +47,9 @@ class Body:
 
     @property
     def hip_width_m(self) -> float:
-        """Distance between hip joint centres implied by Harrington's regression (m)."""
-        return 2.0 * (0.33 * self.length("inter_asis") + 0.0073)
+        """True distance between the hip joint centres (m): Harrington's prediction from the
+        inter-ASIS width plus the participant's width error."""
+        return 2.0 * (0.33 * self.length("inter_asis") + 0.0073) + self.hjc_error_m[3]
 
     @property
     def leg_length_m(self) -> float:
@@ -70,8 +70,10 @@ class Body:
         lateral to the hip joint centres at their height."""
         return self.length("hip_height")
 
-    def asis_offset_m(self) -> tuple[float, float]:
-        """Mid-ASIS position relative to the hip-centre midpoint in the pelvis frame
-        (forward, up), inverting Harrington's regression (m)."""
+    def asis_offset_m(self) -> tuple[float, float, float]:
+        """Mid-ASIS position relative to the true hip-centre midpoint in the pelvis frame
+        (forward, left, up) (m): Harrington's regression inverted, minus the common part of the
+        participant's regression error (the regression then predicts true − error)."""
         pw, pd = self.length("inter_asis"), self.length("asis_psis_depth")
-        return 0.24 * pd + 0.0099, 0.30 * pw + 0.0109
+        ex, ey, ez, _ = self.hjc_error_m
+        return 0.24 * pd + 0.0099 - ex, -ey, 0.30 * pw + 0.0109 - ez

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from .generate import DEFAULT_CONFIG, DEFAULT_SEGMENTS, generate, load_config
+from .generate import DEFAULT_CONFIG, generate, load_config
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -14,7 +14,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                                           "trials, participant/trial sheets and ground truth.")
     p.add_argument("--out", default="data/cohort", help="output folder (default data/cohort)")
     p.add_argument("--config", default=str(DEFAULT_CONFIG), help="generator YAML")
-    p.add_argument("--segment-model", default=str(DEFAULT_SEGMENTS), help="segment model YAML")
     p.add_argument("--participants", type=int, default=None, help="override n_participants")
     p.add_argument("--seed", type=int, default=None, help="override the seed")
     p.set_defaults(func=run)
@@ -24,6 +23,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Generate the cohort as the arguments say; prints a JSON summary. Returns 0."""
     cfg = load_config(args.config, seed=args.seed)
-    summary = generate(args.out, cfg, args.participants, args.segment_model)
+    summary = generate(args.out, cfg, args.participants)
     print(json.dumps(summary, indent=1))
     return 0

@@ -76,8 +76,30 @@ def _participant(index: int, rng: np.random.Generator, cfg: dict) -> Participant
               "capacity_m": float(rng.uniform(step["capacity_m"]["min"], step["capacity_m"]["max"])),
               "elbow_rad": float(rng.normal(cfg["arms"]["elbow_rad"]["mean"],
                                             cfg["arms"]["elbow_rad"]["sd"]))}
+    params.update(_variability(rng, cfg))      # drawn after the draws above: those stay as they were
+    hjc = cfg["anthropometry"]["hjc_error_sd_m"]
+    common = rng.normal(0.0, hjc, 3) / np.sqrt(2.0)    # mean of the two sides' errors
+    width_error = float(rng.normal(0.0, hjc * np.sqrt(2.0)))   # left minus right lateral error
+    params["hjc_error_m"] = (*(float(v) for v in common), width_error)
+    probe_width = Body(height, mass, 0.0, sex, params["hjc_error_m"]).hip_width_m
+    width += probe_width - probe.hip_width_m           # same ankle spacing beyond the true hips
     return Participant(f"P{index + 1:02d}", sex, round(age, 1),
-                       Body(round(height, 3), round(mass, 1), width), params)
+                       Body(round(height, 3), round(mass, 1), width, sex, params["hjc_error_m"],
+                            params["elbow_rad"]), params)
+
+
+def _variability(rng: np.random.Generator, cfg: dict) -> dict:
+    """Between-participant differences in strategy mix, stiffness and reaction timing (the
+    distributions and their sources are in ``config/cohort.yaml`` and ``docs/cohort.md``)."""
+    hs = cfg["controller"]["sagittal"]["hip_strategy"]["preference"]
+    stiff = cfg["controller"]["sagittal"]["stiffness_scale"]
+    arms = cfg["arms"]
+    return {"hip_preference": float(rng.uniform(hs["min"], hs["max"])),
+            "stiffness_scale": float(np.clip(np.exp(rng.normal(0.0, stiff["log_sd"])),
+                                             stiff["min"], stiff["max"])),
+            "arm_gain_rad_per_mps": float(max(0.0, rng.normal(arms["flex_gain_rad_per_mps"]["mean"],
+                                                               arms["flex_gain_rad_per_mps"]["sd"]))),
+            "arm_delay_s": float(rng.normal(arms["delay_s"]["mean"], arms["delay_s"]["sd"]))}
 
 
 def build(cfg: dict, n_participants: int | None = None) -> tuple[list[Participant], list[Trial]]:

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chain import GRAVITY_MPS2, Chain, accelerations, point, point_jacobian, rk4_step
+from .chain import (GRAVITY_MPS2, Chain, accelerations, com_velocity, point, point_jacobian,
+                    rk4_step)
 from .control import delayed_pd, xcom
 from .models import FRONTAL_JOINTS, SAGITTAL_JOINTS, selection_matrix
 
@@ -37,30 +38,65 @@ def _delayed(hist: np.ndarray, k: int, delay: np.ndarray) -> np.ndarray:
 
 def simulate_sagittal(chain: Chain, acc: np.ndarray, noise: np.ndarray, g: dict, dt: float,
                       decim: int, start: int) -> Run:
-    """Ankle/hip double pendulum with delayed PD about a forward-leaning equilibrium.
+    """Ankle/hip/shoulder triple pendulum: delayed PD about a forward-leaning equilibrium, a
+    hip-strategy mode and reactive arms, all acting through the coupled dynamics.
+
+    Ankle strategy (weight 1 − w): the delayed PD of the ankle and hip about the equilibrium
+    posture moves legs and trunk together. Hip strategy (weight ``w``, per trial): a triggered
+    response to the sensed platform motion — one sensorimotor delay after it, the hip's
+    reference angle θ_HAT − θ_leg is shifted by ``hip_gain`` times the platform velocity
+    (backward platform: the body falls forward and the trunk pitches forward), so trunk and legs
+    counter-rotate about the hips (Horak & Nashner 1986) — and the ankle's active gains are
+    scaled by ``1 − ankle_relief · w``. Being triggered, not a closed loop on the CoM, it does
+    not amplify quiet-stance sway.
+    Arms: the shoulder servo (stiffness ``arm_k``, damping ``arm_b``) tracks a flexion command
+    proportional to the CoM velocity relative to the platform one arm delay earlier; the arm's
+    swing and its reaction on the trunk come from the dynamics. With w = 0 the hip-strategy
+    terms vanish identically.
 
     Parameters
     ----------
-    chain : batched sagittal chain (B trials).
+    chain : batched sagittal chain (B trials, 3 coordinates).
     acc : (B, n_steps) platform acceleration along x averaged over each step (m/s²).
-    noise : (B, n_steps, 2) ankle and hip disturbance torques (N m).
-    g : gains, each (B,) or (B, 2): ``q_eq``, ``kp``, ``kd``, ``k_pas``, ``b_pas`` (per joint),
-        ``delay`` (steps), ``cop_front``, ``cop_back`` (m, CoP limits ahead of/behind the ankle).
+    noise : (B, n_steps, 3) ankle, hip and shoulder disturbance torques (N m).
+    g : gains, each (B,) or (B, 3): ``q_eq``, ``kp``, ``kd``, ``k_pas``, ``b_pas`` (per joint),
+        ``delay`` (steps), ``cop_front``, ``cop_back`` (m, CoP limits ahead of/behind the ankle);
+        optional hip strategy ``w``, ``hip_gain`` (rad per m/s), ``hip_limit`` (rad),
+        ``ankle_relief``, ``platform_vel`` (B, n_steps) m/s; optional arms ``arm_delay`` (steps), ``arm_gain`` (rad per m/s).
     """
-    s = selection_matrix(SAGITTAL_JOINTS, 2)
+    s = selection_matrix(SAGITTAL_JOINTS, chain.n)
+    b = acc.shape[0]
     q_eq = g["q_eq"]
-    bias0 = chain.bias_forces(q_eq, np.zeros_like(q_eq), np.zeros(len(q_eq)))
-    tau_ff = np.linalg.solve(np.broadcast_to(s.T, (len(q_eq), 2, 2)), -bias0[..., None])[..., 0]
-    ref = q_eq @ s.T
+    bias0 = chain.bias_forces(q_eq, np.zeros_like(q_eq), np.zeros(b))
+    tau_ff = np.linalg.solve(np.broadcast_to(s.T, (b, chain.n, chain.n)), -bias0[..., None])[..., 0]
+    ref0 = q_eq @ s.T
     weight = chain.mass_kg.sum(-1) * GRAVITY_MPS2
+    w = g.get("w", np.zeros(b))
+    hip_on = "hip_gain" in g
+    if hip_on:
+        relief = 1.0 - g["ankle_relief"] * w
+        rows = np.arange(b)
+    arms_on = "arm_gain" in g
     n_steps = acc.shape[1]
-    hist = np.zeros((n_steps + 1, len(q_eq), 4))
+    hist = np.zeros((n_steps + 1, b, 2 * chain.n))
     q, qd = q_eq.copy(), np.zeros_like(q_eq)
+    kp, kd = g["kp"].copy(), g["kd"].copy()
+    if hip_on:
+        kp[:, 0] *= relief
+        kd[:, 0] *= relief
     for k in range(n_steps):
         hist[k] = np.concatenate([q, qd], 1)
         xd = _delayed(hist, k, g["delay"])
-        tau = tau_ff + noise[:, k] + delayed_pd(xd[:, :2] @ s.T, xd[:, 2:] @ s.T, q @ s.T,
-                                                qd @ s.T, ref, g["kp"], g["kd"], g["k_pas"],
+        ref = ref0.copy()
+        if hip_on:
+            v_plat = g["platform_vel"][rows, np.maximum(k - g["delay"], 0)]
+            ref[:, 1] += np.clip(-w * g["hip_gain"] * v_plat, -g["hip_limit"], g["hip_limit"])
+        if arms_on:
+            xa = _delayed(hist, k, g["arm_delay"])
+            v_com = com_velocity(chain, xa[:, :chain.n], xa[:, chain.n:])[0]
+            ref[:, 2] -= g["arm_gain"] * v_com       # flexion (hands forward) is negative
+        tau = tau_ff + noise[:, k] + delayed_pd(xd[:, :chain.n] @ s.T, xd[:, chain.n:] @ s.T,
+                                                q @ s.T, qd @ s.T, ref, kp, kd, g["k_pas"],
                                                 g["b_pas"])
         tau[:, 0] = np.clip(tau[:, 0], -weight * g["cop_front"], weight * g["cop_back"])
         gen = tau @ s
@@ -69,7 +105,8 @@ def simulate_sagittal(chain: Chain, acc: np.ndarray, noise: np.ndarray, g: dict,
             chain.mass_matrix(q_), chain.bias_forces(q_, v_, a_k) + gen), q, qd, dt)
     hist[n_steps] = np.concatenate([q, qd], 1)
     out = hist[start::decim]
-    return Run(np.transpose(out[..., :2], (1, 0, 2)), np.transpose(out[..., 2:], (1, 0, 2)), {})
+    return Run(np.transpose(out[..., :chain.n], (1, 0, 2)),
+               np.transpose(out[..., chain.n:], (1, 0, 2)), {})
 
 
 class FrontalSim:

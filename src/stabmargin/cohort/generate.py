@@ -18,20 +18,18 @@ import pandas as pd
 import yaml
 
 from stabmargin.config import CHECKOUT
-from stabmargin.kinematics.segments import SegmentModel
-from stabmargin.kinematics.com import segment_coms, whole_body_com
 from stabmargin.io.c3d import write_c3d
 from stabmargin.io.tables import staged
+from . import anthropometry as anth
 from . import artefacts
-from .arms import arm_angles
+from .arms import arm_abduction
 from .design import Participant, Trial, build
 from .dynamics import DS, LANDED
 from .simulate import simulate
-from .skeleton import MOTION_MARKERS, STATIC_ONLY_MARKERS, Pose, compose
+from .skeleton import MOTION_MARKERS, REST_ABDUCTION_RAD, STATIC_ONLY_MARKERS, Pose, compose
 from .waveforms import platform_motion
 
 DEFAULT_CONFIG = CHECKOUT / "config" / "cohort.yaml"
-DEFAULT_SEGMENTS = CHECKOUT / "config" / "segment_models" / "winter_variants.yaml"
 BOS = {"left": ["LHEE", "LMT5", "LTOE"], "right": ["RHEE", "RMT5", "RTOE"]}
 
 
@@ -69,42 +67,45 @@ def _crossover_forward(sim: dict, step_cfg: dict, n: int) -> np.ndarray:
     return step_cfg["land_forward_m"] * smooth + step_cfg["cross_forward_m"] * np.sin(np.pi * prog)
 
 
-def _pose(trial: Trial, sim: dict, cfg: dict, arms=None) -> tuple[Pose, np.ndarray]:
-    body, p = trial.participant.body, trial.participant.params
+def _pose(trial: Trial, sim: dict, cfg: dict, abduction=None) -> tuple[Pose, np.ndarray]:
+    body = trial.participant.body
     n = trial.n_frames
     ankle, contact = _left_ankle(body, sim, sim["theta"][:, 0], cfg["controller"]["frontal"]["step"])
     zero = np.zeros(n)
-    flex, abd = arms if arms else ({"left": zero, "right": zero}, {"left": zero + 0.05,
-                                                                   "right": zero + 0.05})
-    elbow = {"left": zero + p["elbow_rad"], "right": zero + p["elbow_rad"]}
+    # the sagittal arm link hangs: flexion (hands forward) is θ_HAT − θ_arms
+    flex = sim["theta"][:, 1] - sim["theta"][:, 2]
+    abd = abduction or {"left": zero + REST_ABDUCTION_RAD, "right": zero + REST_ABDUCTION_RAD}
     pose = Pose(theta_leg=sim["theta"][:, 0], theta_hat=sim["theta"][:, 1],
                 phi_rleg=sim["phi"][:, 0], phi_pelvis=sim["phi"][:, 1], phi_trunk=sim["phi"][:, 2],
-                left_ankle_m=ankle, arm_flex=flex, arm_abd=abd, elbow_flex=elbow)
+                left_ankle_m=ankle, arm_flex={"left": flex, "right": flex}, arm_abd=abd,
+                elbow_flex={"left": zero + body.elbow_rad, "right": zero + body.elbow_rad})
     return pose, contact
 
 
-def _truth_com(model: SegmentModel, lms: dict) -> tuple[np.ndarray, dict]:
-    seg = segment_coms(model, lms.__getitem__)
-    return whole_body_com(model.mass_fractions(model.reference), seg), seg
+def truth_com(body, lms: dict) -> tuple[np.ndarray, dict]:
+    """Whole-body CoM (n, 3) and link CoMs of the simulator's own body (de Leva links)."""
+    coms = anth.link_coms(lms, body.sex)
+    return anth.whole_body_com(anth.link_masses(body.mass_kg, body.sex), coms), coms
 
 
-def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
-    """True landmarks, markers, CoM, segment CoMs, platform motion and foot contact."""
+def trial_kinematics(trial: Trial, sim: dict, cfg: dict):
+    """True landmarks, markers, CoM, link CoMs, platform motion and foot contact."""
     rate = cfg["rate_hz"]
+    body = trial.participant.body
     t = np.arange(trial.n_frames) / rate
     plat = platform_motion(trial.wave, trial.direction or None, t)
     static = trial.condition == "static"
     pose, contact = _pose(trial, sim, cfg)
-    lms, _ = compose(trial.participant.body, pose, plat["pos"], static=static)
-    com, _ = _truth_com(model, lms)
+    lms, _ = compose(body, pose, plat["pos"], static=static)
+    com, _ = truth_com(body, lms)
     vel = np.gradient(com[:, :2], axis=0) * rate - plat["vel"]
     sh_acc = {s: np.gradient(np.gradient(lms[f"shoulder_{s}"], axis=0), axis=0) * rate ** 2
               for s in ("left", "right")}
-    arm_com = 0.5 * trial.participant.body.length("upper_arm")
-    arms = arm_angles(vel, sh_acc, cfg["arms"], rate, sim["delay_frames"] + 2, arm_com)
-    pose, contact = _pose(trial, sim, cfg, arms)
-    lms, pts = compose(trial.participant.body, pose, plat["pos"], static=static)
-    com, seg = _truth_com(model, lms)
+    arm_com = 0.5 * body.length("upper_arm")
+    abd = arm_abduction(vel, sh_acc, cfg["arms"], rate, sim["delay_frames"] + 2, arm_com)
+    pose, contact = _pose(trial, sim, cfg, abd)
+    lms, pts = compose(body, pose, plat["pos"], static=static)
+    com, seg = truth_com(body, lms)
     return {"t": t, "landmarks": lms, "markers": pts, "com": com, "seg": seg,
             "platform": plat, "contact": contact}
 
@@ -112,9 +113,9 @@ def trial_kinematics(trial: Trial, sim: dict, model: SegmentModel, cfg: dict):
 def truth_frame(kin: dict) -> pd.DataFrame:
     """Per-frame ground truth table of one trial.
 
-    Columns: ``frame`` (1-based C3D frame), ``time_s``, ``com_{x,y,z}_m`` (WFM whole-body CoM
-    of the skeleton's true joint centres, renormalised Winter fractions), ``seg_<segment>_
-    {x,y,z}_m`` for the 13 segments, ``platform_{x,y}_m`` (exact waveform), ``bos_{ap,ml}_
+    Columns: ``frame`` (1-based C3D frame), ``time_s``, ``com_{x,y,z}_m`` (the simulated body's
+    whole-body CoM: its 16 de Leva links, ``anthropometry``; masses in ``truth/links.tsv``),
+    ``seg_<link>_{x,y,z}_m`` for the 16 links, ``platform_{x,y}_m`` (exact waveform), ``bos_{ap,ml}_
     {min,max}_m`` and ``left_foot_contact``. The true BoS edges are the extremes of the
     noise-free heel/5th-metatarsal/toe markers of the feet *on the platform* (a swinging or
     lifted foot is not support), so they differ from the pipeline's all-markers BoS while the
@@ -157,7 +158,8 @@ def trial_truth_row(trial: Trial, sim: dict, cfg: dict) -> dict:
            "stepped": bool(stepped), "step_onset_frame": frame(ev["decision"]) if stepped else "",
            "peak_platform_velocity_frame": "", "liftoff_frame": frame(ev["liftoff"]),
            "touchdown_frame": frame(ev["touchdown"]),
-           "xcom_beyond_edge_m": round(sim["xcom_beyond_edge_m"], 4) if ev["liftoff"] >= 0 else ""}
+           "xcom_beyond_edge_m": round(sim["xcom_beyond_edge_m"], 4) if ev["liftoff"] >= 0 else "",
+           "hip_strategy_weight": round(sim["hip_weight"], 4)}
     if trial.wave:
         row["peak_platform_velocity_frame"] = int(round(trial.wave.peak_velocity_time_s * cfg["rate_hz"])) + 1
     return row
@@ -171,9 +173,9 @@ def _atomic_table(df: pd.DataFrame, path: Path) -> None:
             df.to_csv(tmp, sep="\t", index=False)
 
 
-def write_trial(trial: Trial, sim: dict, model: SegmentModel, cfg: dict, out: Path) -> tuple[dict, list]:
+def write_trial(trial: Trial, sim: dict, cfg: dict, out: Path) -> tuple[dict, list]:
     """Simulated trial -> C3D file and truth table; returns the truth row and its gaps."""
-    kin = trial_kinematics(trial, sim, model, cfg)
+    kin = trial_kinematics(trial, sim, cfg)
     static = trial.condition == "static"
     labels = MOTION_MARKERS + (STATIC_ONLY_MARKERS if static else [])
     occludable = [] if static else [m for m in MOTION_MARKERS if not m.startswith("PLT")]
@@ -199,12 +201,28 @@ def _sheets(people: list[Participant], trials: list[Trial]) -> tuple[pd.DataFram
     return part, pd.DataFrame(rows)
 
 
+def _body_tables(people: list[Participant]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """truth/links.tsv (link masses and de Leva fractions) and truth/bodies.tsv (each
+    participant's hip-joint-centre error and controller draws)."""
+    links = [{"participant": p.pid, "link": name, "proximal": anth.LINKS[name][0],
+              "distal": anth.LINKS[name][1], "mass_kg": m,
+              "com_fraction": anth.table(name, p.sex)[1]}
+             for p in people for name, m in anth.link_masses(p.body.mass_kg, p.sex).items()]
+    bodies = []
+    for p in people:
+        ex, ey, ez, ew = p.body.hjc_error_m
+        bodies.append({"participant": p.pid, "sex": p.sex, "table": "de Leva 1996",
+                       "hjc_error_x_m": ex, "hjc_error_y_m": ey, "hjc_error_z_m": ez,
+                       "hip_width_error_m": ew, "hip_width_m": p.body.hip_width_m,
+                       **{k: v for k, v in p.params.items() if k != "hjc_error_m"}})
+    return pd.DataFrame(links), pd.DataFrame(bodies)
+
+
 def generate(out_dir: str | Path, cfg: dict | None = None, n_participants: int | None = None,
-             segment_model: str | Path = DEFAULT_SEGMENTS, log=print) -> dict:
+             log=print) -> dict:
     """Generate the cohort into ``out_dir``; returns a summary (timings, strategy counts)."""
     t0 = time.perf_counter()
     cfg = cfg or load_config()
-    model = SegmentModel.from_yaml(segment_model)
     out = Path(out_dir)
     (out / "truth").mkdir(parents=True, exist_ok=True)
     people, trials = build(cfg, n_participants)
@@ -215,8 +233,8 @@ def generate(out_dir: str | Path, cfg: dict | None = None, n_participants: int |
         batch = [t for t in trials if t.participant.pid in ids]
         for group in ([t for t in batch if t.condition == "perturbation"],
                       [t for t in batch if t.condition != "perturbation"]):
-            for trial, sim in zip(group, simulate(group, model, cfg)):
-                row, gaps = write_trial(trial, sim, model, cfg, out)
+            for trial, sim in zip(group, simulate(group, cfg)):
+                row, gaps = write_trial(trial, sim, cfg, out)
                 truth_rows[(trial.participant.pid, trial.name)] = row
                 gap_rows += gaps
         log(f"cohort: participants {sorted(ids)} written ({time.perf_counter() - t0:.1f} s)")
@@ -224,6 +242,9 @@ def generate(out_dir: str | Path, cfg: dict | None = None, n_participants: int |
     _atomic_table(truth, out / "truth" / "trials_truth.tsv")
     _atomic_table(pd.DataFrame(gap_rows, columns=["participant", "trial", "marker", "start_frame",
                                                   "end_frame", "n_frames"]), out / "truth" / "gaps.tsv")
+    links, bodies = _body_tables(people)
+    _atomic_table(links, out / "truth" / "links.tsv")
+    _atomic_table(bodies, out / "truth" / "bodies.tsv")
     part, sheet = _sheets(people, trials)
     _atomic_table(part, out / "participants.tsv")
     _atomic_table(sheet, out / "trials.tsv")

@@ -1,14 +1,16 @@
-"""Planar multi-body models of a participant, built from the 13-segment skeleton.
+"""Planar multi-body models of a participant, built from the skeleton and the simulator's own
+anthropometry (de Leva 1996, ``anthropometry``), independent of the pipeline's segment model.
 
-Mass, CoM and inertia of each rigid group come from the skeleton's neutral landmarks with the
-segment model's mass and CoM fractions (``config/segment_models/winter_variants.yaml``), so the
-dynamics and the ground-truth CoM share one mass distribution.
+Mass, CoM and inertia of each rigid group are sums over the de Leva links rigid with it in the
+skeleton's neutral pose, so the dynamics and the ground-truth CoM share one mass distribution.
 
-* sagittal: ankle/hip double pendulum, q = (θ_leg, θ_HAT), absolute angles from vertical,
-  forward positive; base = the bimalleolar axis on the platform.
-* frontal: right leg, pelvis (right→left hip line), trunk (head, trunk, arms; lumbar joint at
-  the pelvis centre), left leg, q = (φ1, φ2, φ3, φ4), leftward positive; base = right ankle. In
-  double support the left ankle is a holonomic constraint; in single support it is free.
+* sagittal: ankle/hip/shoulder triple pendulum, q = (θ_leg, θ_HAT, θ_arms), absolute angles from
+  vertical, forward positive (the arms hang: a positive θ_arms swings the hands backward);
+  base = the bimalleolar axis on the platform. Both arms are one link on the mid-shoulder point.
+* frontal: right leg, pelvis (right→left hip line, with de Leva's lower trunk), trunk (head,
+  upper and middle trunk, arms; lumbar joint at the pelvis centre), left leg,
+  q = (φ1, φ2, φ3, φ4), leftward positive; base = right ankle. In double support the left ankle
+  is a holonomic constraint; in single support it is free.
 """
 from __future__ import annotations
 
@@ -16,19 +18,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stabmargin.kinematics.segments import SegmentModel
-from stabmargin.kinematics.com import segment_coms
-from .body import GYRATION, Body
+from . import anthropometry as anth
+from .body import Body
 from .chain import Chain
 from .skeleton import compose, neutral_pose
 
-LEGS = ["thigh_left", "thigh_right", "shank_foot_left", "shank_foot_right"]
-TRUNK = ["head", "trunk_1", "trunk_2_3", "trunk_4", "upper_arm_left", "upper_arm_right",
-         "forearm_hand_left", "forearm_hand_right"]
+LEGS = ["thigh_left", "thigh_right", "shank_left", "shank_right", "foot_left", "foot_right"]
+ARMS = ["upper_arm_left", "upper_arm_right", "forearm_left", "forearm_right", "hand_left",
+        "hand_right"]
+HAT = ["head", "upper_trunk", "middle_trunk", "lower_trunk"]
+TRUNK = ["head", "upper_trunk", "middle_trunk"] + ARMS
 #: Joints of the frontal model as (parent coordinate or None for ground, child coordinate).
 FRONTAL_JOINTS = {"r_ankle": (None, 0), "r_hip": (0, 1), "lumbar": (1, 2), "l_hip": (1, 3),
                   "l_ankle": (None, 3)}
-SAGITTAL_JOINTS = {"ankle": (None, 0), "hip": (0, 1)}
+SAGITTAL_JOINTS = {"ankle": (None, 0), "hip": (0, 1), "shoulder": (1, 2)}
 
 
 def selection_matrix(joints: dict, n: int) -> np.ndarray:
@@ -55,26 +58,25 @@ class Group:
                    for m, c, i in self.parts)
 
 
-def neutral_groups(body: Body, model: SegmentModel) -> tuple[dict, dict[str, Group]]:
-    """Neutral landmarks and the mass groups of the planar models."""
+def neutral_groups(body: Body) -> tuple[dict, dict[str, Group]]:
+    """Neutral landmarks and the mass groups of the planar models (de Leva links)."""
     lms, _ = compose(body, neutral_pose(body), np.zeros((1, 2)))
-    coms = segment_coms(model, lambda name: lms[name])
-    fractions = model.mass_fractions(model.reference)
+    masses = anth.link_masses(body.mass_kg, body.sex)
+    coms = anth.link_coms(lms, body.sex)
 
     def group(names):
         parts = []
         for nm in names:
-            seg = model.segments[nm]
-            seg_len = np.linalg.norm(lms[seg.distal][0] - lms[seg.proximal][0])
-            m = fractions[nm] * body.mass_kg
-            parts.append((m, coms[nm][0], m * (GYRATION[nm] * seg_len) ** 2))
+            prox, dist = anth.LINKS[nm]
+            seg_len = np.linalg.norm(lms[dist][0] - lms[prox][0])
+            parts.append((masses[nm], coms[nm][0], anth.link_inertia(nm, body.sex, masses[nm], seg_len)))
         mass = sum(p[0] for p in parts)
         return Group(mass, sum(p[0] * p[1] for p in parts) / mass, parts)
 
-    groups = {"legs": group(LEGS), "hat": group([s for s in fractions if s not in LEGS]),
-              "leg_r": group(["thigh_right", "shank_foot_right"]),
-              "leg_l": group(["thigh_left", "shank_foot_left"]),
-              "pelvis": group(["pelvis"]), "trunk": group(TRUNK)}
+    groups = {"legs": group(LEGS), "hat": group(HAT), "arms": group(ARMS),
+              "leg_r": group(["thigh_right", "shank_right", "foot_right"]),
+              "leg_l": group(["thigh_left", "shank_left", "foot_left"]),
+              "pelvis": group(["lower_trunk"]), "trunk": group(TRUNK)}
     return {k: v[0] for k, v in lms.items()}, groups
 
 
@@ -83,17 +85,20 @@ def _amp(vec: np.ndarray, plane: int, angle0: float) -> complex:
     return complex(vec[2], vec[plane]) * np.exp(-1j * angle0)
 
 
-def sagittal_chain(bodies: list[Body], model: SegmentModel) -> Chain:
-    """Batched ankle/hip double pendulum of the given bodies."""
+def sagittal_chain(bodies: list[Body]) -> Chain:
+    """Batched ankle/hip/shoulder triple pendulum of the given bodies."""
     mass, inertia, amp = [], [], []
     for body in bodies:
-        lms, g = neutral_groups(body, model)
+        lms, g = neutral_groups(body)
         ankle = 0.5 * (lms["ankle_left"] + lms["ankle_right"])
+        shoulder = 0.5 * (lms["shoulder_left"] + lms["shoulder_right"])
         leg, hat = g["legs"].com_m - ankle, g["hat"].com_m - lms["hip_mid"]
-        mass.append([g["legs"].mass_kg, g["hat"].mass_kg])
-        inertia.append([g["legs"].inertia((0, 2)), g["hat"].inertia((0, 2))])
-        amp.append([[_amp(leg, 0, 0.0), 0.0], [body.leg_length_m, _amp(hat, 0, 0.0)]])
-    return Chain(np.array(mass), np.array(inertia), np.array(amp, complex), np.eye(2))
+        arms, sh = g["arms"].com_m - shoulder, shoulder - lms["hip_mid"]
+        mass.append([g["legs"].mass_kg, g["hat"].mass_kg, g["arms"].mass_kg])
+        inertia.append([g[k].inertia((0, 2)) for k in ("legs", "hat", "arms")])
+        amp.append([[_amp(leg, 0, 0.0), 0.0, 0.0], [body.leg_length_m, _amp(hat, 0, 0.0), 0.0],
+                    [body.leg_length_m, _amp(sh, 0, 0.0), _amp(arms, 0, 0.0)]])
+    return Chain(np.array(mass), np.array(inertia), np.array(amp, complex), np.eye(3))
 
 
 def frontal_rest_angles(body: Body) -> np.ndarray:
@@ -102,11 +107,11 @@ def frontal_rest_angles(body: Body) -> np.ndarray:
     return np.array([phi1, np.pi / 2, 0.0, -phi1])
 
 
-def frontal_chain(bodies: list[Body], model: SegmentModel) -> tuple[Chain, np.ndarray]:
+def frontal_chain(bodies: list[Body]) -> tuple[Chain, np.ndarray]:
     """Batched four-link frontal model and the left-ankle constraint amplitudes (B, 4)."""
     mass, inertia, amp, ankle_amp = [], [], [], []
     for body in bodies:
-        lms, g = neutral_groups(body, model)
+        lms, g = neutral_groups(body)
         q0 = frontal_rest_angles(body)
         hr, hl, lum = lms["hip_right"], lms["hip_left"], lms["pelvis_centre"]
         leg_len, width = body.leg_length_m, body.hip_width_m

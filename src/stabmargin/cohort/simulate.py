@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from stabmargin.kinematics.segments import SegmentModel
 from .chain import GRAVITY_MPS2, Chain
 from .control import feedforward, ss_equilibrium
 from .design import Trial
@@ -38,19 +37,39 @@ def _inputs(trials: list[Trial], n_steps: int, burn: int, cfg: dict):
     return acc
 
 
-def _sagittal_gains(ch: Chain, trials, delay, cfg):
-    c = cfg["controller"]["sagittal"]
+def _sagittal_gains(ch: Chain, trials, delay, cfg, platform_vel):
+    """Gains of the ankle/hip/shoulder model: postural PD (the intrinsic ankle stiffness scaled
+    by the participant's factor), the hip-strategy mode (weight from perturbation size and the participant's
+    preference) and the shoulder servo with the participant's arm gain and delay."""
+    c, arms = cfg["controller"]["sagittal"], cfg["arms"]
+    hs = c["hip_strategy"]
+    dt, b = cfg["sim_dt_s"], len(trials)
     mass = ch.mass_kg.sum(-1)
-    mgh = mass * GRAVITY_MPS2 * ch.com(np.zeros((len(trials), 2)))[1]
+    q_rest = np.zeros((b, 3))
+    mgh = mass * GRAVITY_MPS2 * ch.com(q_rest)[1]
     mgd = ch.mass_kg[:, 1] * GRAVITY_MPS2 * np.abs(ch.amp[:, 1, 1])
-    lean = np.array([tr.participant.params["lean_rad"] for tr in trials])
+    par = lambda key: np.array([tr.participant.params[key] for tr in trials])
+    lean, stiff = par("lean_rad"), par("stiffness_scale")
     foot = np.array([tr.participant.body.length("foot_length") for tr in trials])
-    return {"q_eq": np.stack([lean, 0.6 * lean], 1),
-            "kp": np.stack([c["ankle_kp_mgh"] * mgh, c["hip_kp_mgd"] * mgd], 1),
-            "kd": np.stack([c["ankle_kd_mgh_s"] * mgh, c["hip_kd_mgd_s"] * mgd], 1),
-            "k_pas": np.stack([c["ankle_kpas_mgh"] * mgh, c["hip_kpas_mgd"] * mgd], 1),
-            "b_pas": np.tile([c["ankle_bpas_nms"], c["hip_bpas_nms"]], (len(trials), 1)),
-            "delay": delay, "cop_front": 0.70 * foot, "cop_back": 0.18 * foot}
+    # shoulder servo: the arm about the shoulder as a second-order system (natural_hz, ζ)
+    arm_inertia = ch.inertia_kgm2[:, 2] + ch.mass_kg[:, 2] * np.abs(ch.amp[:, 2, 2]) ** 2
+    wn = 2 * np.pi * arms["natural_hz"]
+    speed = np.array([tr.wave.peak_velocity_mps if tr.direction in ("forward", "backward")
+                      else 0.0 for tr in trials])
+    w = np.clip(par("hip_preference") * speed / hs["reference_velocity_mps"], 0.0, 1.0)
+    zero = np.zeros(b)
+    return {"q_eq": np.stack([lean, 0.6 * lean, zero], 1),
+            "kp": np.stack([c["ankle_kp_mgh"] * mgh, c["hip_kp_mgd"] * mgd, zero], 1),
+            "kd": np.stack([c["ankle_kd_mgh_s"] * mgh, c["hip_kd_mgd_s"] * mgd, zero], 1),
+            "k_pas": np.stack([stiff * c["ankle_kpas_mgh"] * mgh, c["hip_kpas_mgd"] * mgd,
+                               arm_inertia * wn ** 2], 1),
+            "b_pas": np.stack([zero + c["ankle_bpas_nms"], zero + c["hip_bpas_nms"],
+                               2 * arms["damping_ratio"] * arm_inertia * wn], 1),
+            "delay": delay, "cop_front": 0.70 * foot, "cop_back": 0.18 * foot,
+            "w": w, "hip_gain": zero + hs["gain_rad_per_mps"], "hip_limit": zero + hs["limit_rad"],
+            "ankle_relief": zero + hs["ankle_relief"], "platform_vel": platform_vel,
+            "arm_gain": par("arm_gain_rad_per_mps"),
+            "arm_delay": np.round(par("arm_delay_s") / dt).astype(int)}
 
 
 def _frontal_gains(ch: Chain, q0, trials, delay, cfg):
@@ -90,7 +109,7 @@ def _frontal_gains(ch: Chain, q0, trials, delay, cfg):
         "min_airborne": full(cb["min_airborne_s"])}
 
 
-def simulate(trials: list[Trial], model: SegmentModel, cfg: dict) -> list[dict]:
+def simulate(trials: list[Trial], cfg: dict) -> list[dict]:
     """Simulate a batch of trials; returns per trial a dict of frame-rate arrays."""
     dt, rate = cfg["sim_dt_s"], cfg["rate_hz"]
     decim = int(round(1.0 / (rate * dt)))
@@ -101,8 +120,8 @@ def simulate(trials: list[Trial], model: SegmentModel, cfg: dict) -> list[dict]:
     by_pid = {tr.participant.pid: tr.participant for tr in trials}
     bodies = [by_pid[p].body for p in people]
     idx = np.array([people.index(tr.participant.pid) for tr in trials])
-    sag = _take(sagittal_chain(bodies, model), idx)
-    fr_p, amp_p = frontal_chain(bodies, model)
+    sag = _take(sagittal_chain(bodies), idx)
+    fr_p, amp_p = frontal_chain(bodies)
     fr, amp = _take(fr_p, idx), amp_p[idx]
     q0 = np.array([frontal_rest_angles(by_pid[p].body) for p in people])[idx]
     jitter = cfg["controller"]["delay_trial_jitter_s"]
@@ -110,19 +129,19 @@ def simulate(trials: list[Trial], model: SegmentModel, cfg: dict) -> list[dict]:
                                  + tr.rng.normal(0, jitter)) / dt)) for tr in trials])
     acc = _inputs(trials, n_steps, burn, cfg)
     cs, cf = cfg["controller"]["sagittal"], cfg["controller"]["frontal"]
-    sd_s = np.array([cs["noise_nm"]["ankle"], cs["noise_nm"]["hip"]])
+    sd_s = np.array([cs["noise_nm"][k] for k in ("ankle", "hip", "shoulder")])
     noise_s = np.stack([_ou_torques(tr.rng, n_steps, sd_s, cs["noise_tau_s"], dt) for tr in trials])
     nf = cf["noise_nm"]
     sd_f = np.array([nf["ankle"], nf["hip"], nf["lumbar"], nf["hip"], nf["ankle"]])
     noise_f = np.stack([_ou_torques(tr.rng, n_steps, sd_f, cf["noise_tau_s"], dt) for tr in trials])
-    rs = simulate_sagittal(sag, acc[..., 0], noise_s, _sagittal_gains(sag, trials, delay, cfg),
-                           dt, decim, burn)
+    sg = _sagittal_gains(sag, trials, delay, cfg, np.cumsum(acc[..., 0], axis=1) * dt)
+    rs = simulate_sagittal(sag, acc[..., 0], noise_s, sg, dt, decim, burn)
     rf = simulate_frontal(fr, amp, q0, acc[..., 1], noise_f, _frontal_gains(fr, q0, trials, delay, cfg),
                           dt, decim, burn)
     out = []
     for i, tr in enumerate(trials):
         n = tr.n_frames
-        out.append({"theta": rs.q[i, :n], "phi": rf.q[i, :n], "phid": rf.qd[i, :n],
+        out.append({"theta": rs.q[i, :n], "hip_weight": float(sg["w"][i]), "phi": rf.q[i, :n], "phid": rf.qd[i, :n],
                     "mode": rf.extra["mode"][i, :n], "ankle": rf.extra["ankle"][i, :n],
                     "events": {k: int(v[i]) for k, v in rf.extra["events"].items()},
                     "delay_frames": int(round(delay[i] * dt * rate)),

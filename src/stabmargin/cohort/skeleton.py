@@ -8,8 +8,11 @@ origin on the platform surface midway between the ankles) and translated with th
 Markers sit on the skeleton such that the landmark definitions of ``config/markersets/
 thesis.yaml`` return the skeleton's joint centres from noise-free markers: the ear, C7/CLAV,
 T10/XIPH, elbow and wrist pairs are symmetric about their landmark, knee and ankle marker pairs
-straddle the joint centre along the segment's medio-lateral axis, and the ASIS/PSIS are placed
-by inverting the Harrington regression.
+straddle the joint centre along the segment's medio-lateral axis; the ASIS/PSIS are placed by
+inverting the Harrington regression and displacing the result by the participant's regression
+error (``Body.hjc_error_m``), so the pipeline's hip joint centres are off by that error.
+Extra landmarks (vertex, omphalion, hand, heel, toe) are de Leva's segment endpoints
+(``anthropometry``).
 """
 from __future__ import annotations
 
@@ -17,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .anthropometry import HAND_LENGTH, OMPHALION_ABOVE_HIPS
 from .body import Body
 
 MOTION_MARKERS = ("LEAR REAR C7 CLAV T10 XIPH LSHO RSHO LELB LELM RELB RELM LWRA LWRB RWRA RWRB "
@@ -27,6 +31,7 @@ STATIC_ONLY_MARKERS = ["LKNM", "RKNM", "LANM", "RANM"]
 PLATFORM_MARKERS = ["PLT1", "PLT2", "PLT3", "PLT4"]
 CLUSTER_MARKERS = ["LTH1", "LTH2", "LTH3", "RTH1", "RTH2", "RTH3",
                    "LFT1", "LFT2", "LFT3", "RFT1", "RFT2", "RFT3"]
+REST_ABDUCTION_RAD = 0.05
 PLATFORM_LOCAL_M = np.array([[0.45, 0.55, 0.005], [0.45, -0.55, 0.005],
                              [-0.45, -0.55, 0.005], [-0.45, 0.55, 0.005]])
 
@@ -102,7 +107,9 @@ def _hat_frames(body: Body, pose: Pose, right_ankle: np.ndarray):
     fwd = _rot_y(np.tile([1.0, 0.0, 0.0], (zero.size, 1)), pose.theta_hat)
     r_pelvis = frame_from(hip_l - hip_r, fwd, "y")
     hip_mid = 0.5 * (hip_l + hip_r)
-    ax, az = body.asis_offset_m()
+    # the lumbar joint is anatomical: midway between ASIS and PSIS level of an error-free
+    # Harrington pelvis, whatever the participant's regression error does to the markers
+    ax, _, az = Body(body.height_m, body.mass_kg, body.stance_width_m).asis_offset_m()
     pc_local = np.array([ax - 0.5 * body.length("asis_psis_depth"), 0.0, az])
     lumbar = _place(hip_mid, r_pelvis, pc_local)
     up = _rot_y(np.stack([zero, np.sin(pose.phi_trunk), np.cos(pose.phi_trunk)], -1), pose.theta_hat)
@@ -125,6 +132,7 @@ def _arm(side: str, sign: float, shoulder, r_trunk, body: Body, pose: Pose, pts,
     radial = np.cross(d_fa, axis)
     pts[f"{s}WRA"], pts[f"{s}WRB"] = wrist + ww * radial, wrist - ww * radial
     lms[f"elbow_{side}"], lms[f"wrist_{side}"] = elbow, wrist
+    lms[f"hand_{side}"] = wrist + HAND_LENGTH * body.height_m * d_fa
 
 
 def _leg(side: str, sign: float, hip, ankle, body: Body, pts, lms, static: bool):
@@ -149,6 +157,9 @@ def _leg(side: str, sign: float, hip, ankle, body: Body, pts, lms, static: bool)
             "FT3": [0.24 * fl, lat * 0.030, 0.046 - ha]}
     for key, local in foot.items():
         pts[f"{s}{key}"] = ankle + np.asarray(local)
+    # de Leva's foot axis (heel to toe tip), at half the ankle height so its CoM is in the foot
+    lms[f"heel_{side}"] = ankle + np.array([-0.21 * fl, 0.0, -0.5 * ha])
+    lms[f"toe_{side}"] = ankle + np.array([0.77 * fl, 0.0, -0.5 * ha])
     lms[f"hip_{side}"], lms[f"knee_{side}"], lms[f"ankle_{side}"] = hip, knee, ankle
 
 
@@ -168,18 +179,24 @@ def compose(body: Body, pose: Pose, platform_xy_m: np.ndarray, static: bool = Fa
     right_ankle = np.tile([0.0, -0.5 * s, ha], (n, 1))
     hip_l, hip_r, hip_mid, r_pel, lumbar, r_trunk, pc_local = _hat_frames(body, pose, right_ankle)
     pts, lms = {}, {"hip_mid": hip_mid, "pelvis_centre": lumbar}
-    ax, az = body.asis_offset_m()
+    ax, ay, az = body.asis_offset_m()
     pw, pd, pp = body.length("inter_asis"), body.length("asis_psis_depth"), body.length("psis_half_width")
-    for lab, local in {"LASI": [ax, pw / 2, az], "RASI": [ax, -pw / 2, az],
-                       "LPSI": [ax - pd, pp, az], "RPSI": [ax - pd, -pp, az]}.items():
+    for lab, local in {"LASI": [ax, ay + pw / 2, az], "RASI": [ax, ay - pw / 2, az],
+                       "LPSI": [ax - pd, ay + pp, az], "RPSI": [ax - pd, ay - pp, az]}.items():
         pts[lab] = _place(hip_mid, r_pel, local)
-    z0 = body.length("hip_height") + az
+    z0 = body.length("hip_height") + pc_local[2]
     dx = -pc_local[0]
     tl = [dx, 0.0, body.length("thorax_low_height") - z0]
     nk = [dx, 0.0, body.length("neck_height") - z0]
     hd = [dx + 0.01, 0.0, body.length("head_centre_height") - z0]
     cd, nd, hw = body.length("chest_depth") / 2, body.length("neck_depth") / 2, body.length("head_half_width")
     lms["thorax_low"], lms["neck"], lms["head_centre"] = (_place(lumbar, r_trunk, p) for p in (tl, nk, hd))
+    # de Leva's extra endpoints (anthropometry.LINKS): vertex and omphalion on the trunk, the
+    # omphalion's neutral position also as a point of the pelvis (the lower trunk moves with it)
+    omph_z = body.length("hip_height") + OMPHALION_ABOVE_HIPS * body.height_m
+    lms["vertex"] = _place(lumbar, r_trunk, [dx, 0.0, body.height_m - z0])
+    lms["omphalion"] = _place(lumbar, r_trunk, [dx, 0.0, omph_z - z0])
+    lms["omphalion_pelvis"] = _place(hip_mid, r_pel, [0.0, 0.0, omph_z - body.length("hip_height")])
     offsets = {"T10": (tl, [-cd, 0, 0.01]), "XIPH": (tl, [cd, 0, -0.01]),
                "C7": (nk, [-nd, 0, 0.015]), "CLAV": (nk, [nd, 0, -0.015]),
                "LEAR": (hd, [0, hw, 0]), "REAR": (hd, [0, -hw, 0])}
@@ -206,5 +223,6 @@ def neutral_pose(body: Body, n: int = 1) -> Pose:
     arms = {"left": z + 0.0, "right": z + 0.0}
     return Pose(theta_leg=z.copy(), theta_hat=z.copy(), phi_rleg=z + np.arcsin(sin_leg),
                 phi_pelvis=z + np.pi / 2, phi_trunk=z.copy(), left_ankle_m=left_ankle,
-                arm_flex=dict(arms), arm_abd={"left": z + 0.05, "right": z + 0.05},
-                elbow_flex={"left": z + 0.2, "right": z + 0.2})
+                arm_flex=dict(arms), arm_abd={"left": z + REST_ABDUCTION_RAD,
+                                              "right": z + REST_ABDUCTION_RAD},
+                elbow_flex={"left": z + body.elbow_rad, "right": z + body.elbow_rad})

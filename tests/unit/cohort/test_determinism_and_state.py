@@ -6,9 +6,8 @@ import hashlib
 
 import numpy as np
 
-from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.cohort.design import build
-from stabmargin.cohort.generate import DEFAULT_SEGMENTS, generate
+from stabmargin.cohort.generate import generate
 from stabmargin.cohort.simulate import simulate
 
 
@@ -35,11 +34,11 @@ def test_same_seed_gives_byte_identical_files(tmp_path, cohort_cfg):
         generate(tmp_path / name, dict(cfg, seed=seed), n_participants=n, log=lambda *x: None)
         digests[name] = _digests(tmp_path / name)
     one, two = digests["one"], digests["two"]
-    assert len(one) == 2 + 2 + 7 + 7                      # sheets, truth sheets, C3D, parquet
+    assert len(one) == 2 + 4 + 7 + 7                      # sheets, truth sheets, C3D, parquet
     assert not any(name.startswith(".") or name.endswith(".part") for name in one)
     p01 = [k for k in one if k.startswith(("P01", "truth/P01"))]
     assert len(p01) == 14 and all(two[k] == one[k] for k in p01)
-    assert len(two) == 4 + 28
+    assert len(two) == 6 + 28
     assert one["P01/P01_quiet.c3d"] != digests["other"]["P01/P01_quiet.c3d"]
 
 
@@ -47,13 +46,12 @@ def test_step_decision_follows_the_simulated_state(cohort_cfg):
     """With the capacity far above or below what the perturbation demands, every large trial
     counterbalances or steps; with the default the outcome tracks each trial's xCoM."""
     cfg = _small(cohort_cfg)
-    model = SegmentModel.from_yaml(DEFAULT_SEGMENTS)
     _, trials = build(cfg, 2)
     large = [t for t in trials if t.magnitude == "large"]
     small = [t for t in trials if t.direction == "right"]
     for t, cap in zip(large, (0.0, 1.0)):
         t.capacity_m = cap
-    out = simulate(large + small, model, cfg)
+    out = simulate(large + small, cfg)
     assert out[0]["events"]["decision"] >= 0 and out[0]["events"]["touchdown"] > out[0]["events"]["decision"]
     assert out[1]["events"]["liftoff"] >= 0 and out[1]["events"]["decision"] < 0
     assert out[1]["xcom_beyond_edge_m"] > 0.05       # counterbalanced beyond Hof's boundary

@@ -6,7 +6,6 @@ import pandas as pd
 import pytest
 
 from stabmargin.kinematics.segments import SegmentModel
-from stabmargin.cohort.generate import DEFAULT_SEGMENTS
 from stabmargin.config import CHECKOUT as ROOT
 from stabmargin.cohort.skeleton import MOTION_MARKERS, PLATFORM_MARKERS, STATIC_ONLY_MARKERS
 from stabmargin.kinematics.com import variant_coms
@@ -15,7 +14,7 @@ from stabmargin.kinematics.landmarks import LandmarkResolver, MarkerSet, calibra
 from stabmargin.kinematics.filtering import central_difference, fill_gaps, lowpass
 
 MARKERSET = MarkerSet.from_yaml(ROOT / "config" / "markersets" / "thesis.yaml")
-MODEL = SegmentModel.from_yaml(DEFAULT_SEGMENTS)
+MODEL = SegmentModel.from_yaml(ROOT / "config" / "segment_models" / "winter_variants.yaml")
 
 
 @pytest.fixture(scope="module")
@@ -87,17 +86,24 @@ def test_marker_sets_durations_and_gaps(sheets, cohort_dir):
     assert not gaps.marker.str.startswith("PLT").any()
 
 
-def test_wfm_com_within_5_mm_rms_of_truth_on_every_trial(sheets, cohort_dir):
+def test_wfm_com_error_against_the_independent_truth_is_what_the_published_errors_allow(
+        sheets, cohort_dir):
+    """The truth is the simulated body's own (de Leva 1996 links, hip joint centres off
+    Harrington's prediction by a published error); the pipeline's WFM (Winter's table on
+    Harrington's hip centres) carries both errors. The bounds and their reasons are those of
+    ``tests/workflow/test_cohort_chain.py`` (see there): horizontal RMS < 15 mm, 3-D < 45 mm."""
     _, trials, _ = sheets
     calibration = calibrate_clusters(MARKERSET, _prepared(cohort_dir / trials.file.iloc[0]))
     for _, row in trials.iterrows():
         data = _prepared(cohort_dir / row.file)
         com = variant_coms(MODEL, LandmarkResolver(MARKERSET, data, calibration))["WFM"]
         truth = pd.read_parquet(cohort_dir / "truth" / f"P01_{row.trial}.parquet")
-        err = np.linalg.norm(com - truth[["com_x_m", "com_y_m", "com_z_m"]].to_numpy(), axis=1)
-        valid = ~np.isnan(err)
+        err = com - truth[["com_x_m", "com_y_m", "com_z_m"]].to_numpy()
+        valid = ~np.isnan(err).any(axis=1)
         assert valid.mean() > 0.8, row.trial
-        assert np.sqrt(np.mean(err[valid] ** 2)) < 0.005, row.trial
+        err = err[valid]
+        assert np.sqrt(np.mean(np.sum(err[:, :2] ** 2, axis=1))) < 0.015, row.trial
+        assert 0.005 < np.sqrt(np.mean(np.sum(err ** 2, axis=1))) < 0.045, row.trial
 
 
 def test_detected_onset_within_two_frames(sheets, cohort_dir):
@@ -123,9 +129,10 @@ def test_truth_tables_are_consistent(sheets, cohort_dir):
     v = np.gradient(x, 0.01)
     assert abs(int(np.argmin(v)) + 1 - int(row.peak_platform_velocity_frame)) <= 1
     seg = [c for c in t.columns if c.startswith("seg_") and c.endswith("_x_m")]
-    assert len(seg) == 13
-    fractions = MODEL.mass_fractions("WFM")
-    rebuilt = sum(fractions[c[4:-4]] * t[c] for c in seg)
+    assert len(seg) == 16                              # de Leva's links, not Winter's segments
+    links = pd.read_csv(cohort_dir / "truth" / "links.tsv", sep="\t").set_index("link")
+    assert links.mass_kg.sum() == pytest.approx(sheets[0].mass_kg.iloc[0], abs=1e-9)
+    rebuilt = sum(links.mass_kg[c[4:-4]] * t[c] for c in seg) / links.mass_kg.sum()
     np.testing.assert_allclose(rebuilt, t.com_x_m, atol=1e-12)
     assert (t.bos_ap_max_m - t.bos_ap_min_m).between(0.2, 0.35).all()
     assert (t.bos_ml_max_m - t.bos_ml_min_m).between(0.2, 0.45).all()

@@ -1,16 +1,13 @@
-"""The planar models: conservation of energy when undamped and unactuated, and agreement with
-the textbook double pendulum."""
+"""The planar models: conservation of energy when undamped and unactuated (the sagittal model
+with its arm link), agreement with the textbook double pendulum."""
 import numpy as np
 import pytest
 
-from stabmargin.kinematics.segments import SegmentModel
 from stabmargin.cohort.body import Body
 from stabmargin.cohort.chain import Chain, accelerations, point, point_jacobian, rk4_step
-from stabmargin.cohort.generate import DEFAULT_SEGMENTS
 from stabmargin.cohort.models import frontal_chain, frontal_rest_angles, sagittal_chain
 
-MODEL = SegmentModel.from_yaml(DEFAULT_SEGMENTS)
-BODY = Body(1.71, 72.4, 0.22)
+BODY = Body(1.71, 72.4, 0.22, "F", (0.004, -0.002, 0.006, 0.01))
 
 
 def _integrate(deriv, q, qd, dt=1e-3, steps=3000):
@@ -19,19 +16,21 @@ def _integrate(deriv, q, qd, dt=1e-3, steps=3000):
     return q, qd
 
 
-def test_sagittal_double_pendulum_conserves_energy():
-    chain = sagittal_chain([BODY, BODY], MODEL)
-    q = np.array([[0.3, -0.5], [2.0, 1.0]])        # large swings, one through the bottom
-    qd = np.array([[0.0, 2.0], [1.0, -1.0]])
+def test_sagittal_triple_pendulum_with_arms_conserves_energy():
+    chain = sagittal_chain([BODY, BODY])
+    assert chain.n == 3 and chain.mass_kg.sum(-1) == pytest.approx([72.4, 72.4], abs=1e-9)
+    q = np.array([[0.3, -0.5, 0.4], [2.0, 1.0, -1.5]])   # large swings, one through the bottom
+    qd = np.array([[0.0, 2.0, -3.0], [1.0, -1.0, 2.0]])
     e0 = chain.energy(q, qd)
     f = lambda q_, v_: accelerations(chain.mass_matrix(q_), chain.bias_forces(q_, v_, np.zeros(2)))
     q1, qd1 = _integrate(f, q, qd)
     assert np.abs(q1 - q).max() > 0.5              # it really moved
+    assert np.abs(q1[:, 2] - q[:, 2]).min() > 0.1  # and so did the arms
     assert np.allclose(chain.energy(q1, qd1), e0, rtol=0, atol=1e-6 * np.abs(e0).max())
 
 
 def test_frontal_closed_chain_conserves_energy():
-    chain, amp = frontal_chain([BODY], MODEL)
+    chain, amp = frontal_chain([BODY])
     q = frontal_rest_angles(BODY)[None] + np.array([[0.05, 0.0, 0.1, 0.05]])
     pin = np.stack(point(amp, q), axis=1)
     jac, _ = point_jacobian(amp, q, np.zeros_like(q))
