@@ -31,8 +31,25 @@ def processed(root, cohort):
             for p in people.itertuples()}
 
 
-def test_wfm_com_within_5_mm_rms_of_the_truth_on_every_trial(cohort, processed):
-    worst = []
+# Bounds of the WFM-vs-truth error (issue 21). The truth is the simulated body's own CoM
+# (de Leva 1996 links, src/stabmargin/cohort/anthropometry.py), its hip joint centres off
+# Harrington's prediction by a published error; the pipeline's WFM is Winter's (Dempster)
+# table on Harrington's hip centres. The error is therefore the sum of
+#  * the tables' difference: on the neutral skeleton Winter's CoM lies 33-37 mm above de Leva's
+#    and 3-5 mm behind it (docs/cohort.md) -- Dempster's cadaver trunks are heavy and thighs
+#    light (thigh 10.0 % vs de Leva's 14.2 % of body mass). It turns with the body: a 10 deg
+#    lean moves 6 mm of the vertical offset into the horizontal;
+#  * the hip-centre error: 7.7 mm SD per axis and side (Mantovani et al. 2016, Gait Posture
+#    44:48: Harrington's 3-D error 12.3 +- 5.9 mm), weighted 0.18 in WFM (half the pelvis,
+#    0.567 of each thigh): 3 SD of the common mode ~ 3 mm;
+#  * the chain's own error (noise, soft tissue, gaps, filtering): ~1 mm RMS, the bound this
+#    test had (5 mm) when the truth was the pipeline's own model.
+# Horizontal: 5 + 6 + 3 + 1 = 15 mm; 3-D: 37 + 3 + 1 plus the rotation of the offset ~ 45 mm.
+HORIZONTAL_RMS_MAX_M, RMS_3D_MAX_M = 0.015, 0.045
+
+
+def test_wfm_com_error_against_the_independent_truth_is_bounded_on_every_trial(cohort, processed):
+    worst, horizontal = [], []
     for pid, tables in processed.items():
         ts = tables["timeseries"]
         for trial, g in ts[ts["model"] == "WFM"].groupby("trial"):
@@ -42,12 +59,18 @@ def test_wfm_com_within_5_mm_rms_of_the_truth_on_every_trial(cohort, processed):
             true = merged[["com_x_m_true", "com_y_m_true", "com_z_m_true"]].to_numpy()
             ok = ~np.isnan(est).any(axis=1)
             assert ok.mean() > 0.9, f"{pid}/{trial}: CoM missing on {100 * (1 - ok.mean()):.0f}% of frames"
-            rms_mm = 1000 * np.sqrt(np.mean(np.sum((est[ok] - true[ok]) ** 2, axis=1)))
-            worst.append((rms_mm, pid, trial))
+            err = est[ok] - true[ok]
+            worst.append((1000 * np.sqrt(np.mean(np.sum(err ** 2, axis=1))), pid, trial))
+            horizontal.append((1000 * np.sqrt(np.mean(np.sum(err[:, :2] ** 2, axis=1))), pid, trial))
     worst.sort(reverse=True)
-    print(f"\nWFM CoM vs truth: worst RMS {worst[0][0]:.2f} mm ({worst[0][1]}/{worst[0][2]}), "
-          f"median {np.median([w[0] for w in worst]):.2f} mm over {len(worst)} trials")
-    assert worst[0][0] < 5.0
+    horizontal.sort(reverse=True)
+    print(f"\nWFM CoM vs truth: 3-D RMS worst {worst[0][0]:.1f} mm ({worst[0][1]}/{worst[0][2]}), "
+          f"median {np.median([w[0] for w in worst]):.1f} mm; horizontal worst "
+          f"{horizontal[0][0]:.1f} mm ({horizontal[0][1]}/{horizontal[0][2]}), median "
+          f"{np.median([h[0] for h in horizontal]):.1f} mm over {len(worst)} trials")
+    assert horizontal[0][0] < 1000 * HORIZONTAL_RMS_MAX_M
+    assert worst[0][0] < 1000 * RMS_3D_MAX_M
+    assert worst[-1][0] > 5.0          # the truth really is independent of the pipeline's model
 
 
 def test_detected_onset_within_two_frames_of_the_truth(cohort, processed):
