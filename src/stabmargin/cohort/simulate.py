@@ -129,8 +129,14 @@ def simulate(trials: list[Trial], cfg: dict) -> list[dict]:
                                  + tr.rng.normal(0, jitter)) / dt)) for tr in trials])
     acc = _inputs(trials, n_steps, burn, cfg)
     cs, cf = cfg["controller"]["sagittal"], cfg["controller"]["frontal"]
-    sd_s = np.array([cs["noise_nm"][k] for k in ("ankle", "hip", "shoulder")])
-    noise_s = np.stack([_ou_torques(tr.rng, n_steps, sd_s, cs["noise_tau_s"], dt) for tr in trials])
+    sd_s = np.array([cs["noise_nm"][k] for k in ("ankle", "hip")])
+    sd_arm = np.array([cs["noise_nm"]["shoulder"]])
+    # the shoulder's disturbance comes from a child stream, so the trial's own stream (ankle and
+    # hip torques, then the frontal torques and the marker artefacts) draws what it always drew
+    noise_s = np.stack([np.concatenate(
+        [_ou_torques(tr.rng, n_steps, sd_s, cs["noise_tau_s"], dt),
+         _ou_torques(tr.rng.spawn(1)[0], n_steps, sd_arm, cs["noise_tau_s"], dt)], axis=1)
+        for tr in trials])
     nf = cf["noise_nm"]
     sd_f = np.array([nf["ankle"], nf["hip"], nf["lumbar"], nf["hip"], nf["ankle"]])
     noise_f = np.stack([_ou_torques(tr.rng, n_steps, sd_f, cf["noise_tau_s"], dt) for tr in trials])
