@@ -25,7 +25,7 @@ anthropometry:                   # thesis cohort: 5 F / 5 M, 22.5 ± 1.78 y
   age_y: {mean: 22.5, sd: 1.78}
   height_m: {F: {mean: 1.65, sd: 0.06}, M: {mean: 1.77, sd: 0.06}}
   bmi: {mean: 24.6, sd: 2.5}
-  stance_width_extra_m: {min: 0.02, max: 0.07}   # ankle separation beyond hip-centre width
+  stance_width_extra_m: {min: 0.02, max: 0.07}   # ankle separation beyond Harrington's hip width
   # Body definition of the simulator (truth CoM, dynamics): de Leva (1996) J Biomech 29:1223,
   # Table 4, sex-specific — not the pipeline's Winter table (src/stabmargin/cohort/anthropometry.py).
   # True hip joint centre minus Harrington et al.'s (2007) prediction, normal per axis and side
@@ -63,7 +63,6 @@ controller:
       reference_velocity_mps: 0.30
       gain_rad_per_mps: 0.4                      # hip reference shift per m/s of platform velocity
       limit_rad: 0.30
-      ankle_relief: 0.2                          # ankle active gains × (1 − 0.2 w)
   frontal:
     ankle_kp_mgh: 0.45
     ankle_kd_mgh_s: 0.2

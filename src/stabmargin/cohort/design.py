@@ -81,8 +81,8 @@ def _participant(index: int, rng: np.random.Generator, cfg: dict) -> Participant
     common = rng.normal(0.0, hjc, 3) / np.sqrt(2.0)    # mean of the two sides' errors
     width_error = float(rng.normal(0.0, hjc * np.sqrt(2.0)))   # left minus right lateral error
     params["hjc_error_m"] = (*(float(v) for v in common), width_error)
-    probe_width = Body(height, mass, 0.0, sex, params["hjc_error_m"]).hip_width_m
-    width += probe_width - probe.hip_width_m           # same ankle spacing beyond the true hips
+    # the stance width (ankle spacing) is where the feet were placed, not where the hip joint
+    # centres are: it keeps its draw above, and the hip-centre error changes the legs' tilt
     return Participant(f"P{index + 1:02d}", sex, round(age, 1),
                        Body(round(height, 3), round(mass, 1), width, sex, params["hjc_error_m"],
                             params["elbow_rad"]), params)

@@ -41,15 +41,15 @@ def simulate_sagittal(chain: Chain, acc: np.ndarray, noise: np.ndarray, g: dict,
     """Ankle/hip/shoulder triple pendulum: delayed PD about a forward-leaning equilibrium, a
     hip-strategy mode and reactive arms, all acting through the coupled dynamics.
 
-    Ankle strategy (weight 1 − w): the delayed PD of the ankle and hip about the equilibrium
-    posture moves legs and trunk together. Hip strategy (weight ``w``, per trial): a triggered
+    Ankle strategy (always): the delayed PD of the ankle and hip about the equilibrium posture
+    moves legs and trunk together. Hip strategy (added with weight ``w``, per trial): a triggered
     response to the sensed platform motion — one sensorimotor delay after it, the hip's
     reference angle θ_HAT − θ_leg is shifted by ``hip_gain`` times the platform velocity
     (backward platform: the body falls forward and the trunk pitches forward), so trunk and legs
-    counter-rotate about the hips (Horak & Nashner 1986) — and the ankle's active gains are
-    scaled by ``1 − ankle_relief · w``. Being triggered, not a closed loop on the CoM, it does
-    not amplify quiet-stance sway.
-    Arms: the shoulder servo (stiffness ``arm_k``, damping ``arm_b``) tracks a flexion command
+    counter-rotate about the hips (Horak & Nashner 1986); the ankle controller is unchanged.
+    Being triggered, not a closed loop on the CoM, it does not amplify quiet-stance sway (and
+    lowering the ankle gains with w made low-stiffness bodies fall: it was left out).
+    Arms: the shoulder servo (the shoulder's ``k_pas``, ``b_pas``, undelayed) tracks a command
     proportional to the CoM velocity relative to the platform one arm delay earlier; the arm's
     swing and its reaction on the trunk come from the dynamics. With w = 0 the hip-strategy
     terms vanish identically.
@@ -62,7 +62,8 @@ def simulate_sagittal(chain: Chain, acc: np.ndarray, noise: np.ndarray, g: dict,
     g : gains, each (B,) or (B, 3): ``q_eq``, ``kp``, ``kd``, ``k_pas``, ``b_pas`` (per joint),
         ``delay`` (steps), ``cop_front``, ``cop_back`` (m, CoP limits ahead of/behind the ankle);
         optional hip strategy ``w``, ``hip_gain`` (rad per m/s), ``hip_limit`` (rad),
-        ``ankle_relief``, ``platform_vel`` (B, n_steps) m/s; optional arms ``arm_delay`` (steps), ``arm_gain`` (rad per m/s).
+        ``platform_vel`` (B, n_steps) m/s; optional arms ``arm_delay`` (steps), ``arm_gain``
+        (rad per m/s).
     """
     s = selection_matrix(SAGITTAL_JOINTS, chain.n)
     b = acc.shape[0]
@@ -73,17 +74,12 @@ def simulate_sagittal(chain: Chain, acc: np.ndarray, noise: np.ndarray, g: dict,
     weight = chain.mass_kg.sum(-1) * GRAVITY_MPS2
     w = g.get("w", np.zeros(b))
     hip_on = "hip_gain" in g
-    if hip_on:
-        relief = 1.0 - g["ankle_relief"] * w
-        rows = np.arange(b)
+    rows = np.arange(b)
     arms_on = "arm_gain" in g
     n_steps = acc.shape[1]
     hist = np.zeros((n_steps + 1, b, 2 * chain.n))
     q, qd = q_eq.copy(), np.zeros_like(q_eq)
-    kp, kd = g["kp"].copy(), g["kd"].copy()
-    if hip_on:
-        kp[:, 0] *= relief
-        kd[:, 0] *= relief
+    kp, kd = g["kp"], g["kd"]
     for k in range(n_steps):
         hist[k] = np.concatenate([q, qd], 1)
         xd = _delayed(hist, k, g["delay"])

@@ -67,7 +67,7 @@ def _sagittal_gains(ch: Chain, trials, delay, cfg, platform_vel):
                                2 * arms["damping_ratio"] * arm_inertia * wn], 1),
             "delay": delay, "cop_front": 0.70 * foot, "cop_back": 0.18 * foot,
             "w": w, "hip_gain": zero + hs["gain_rad_per_mps"], "hip_limit": zero + hs["limit_rad"],
-            "ankle_relief": zero + hs["ankle_relief"], "platform_vel": platform_vel,
+            "platform_vel": platform_vel,
             "arm_gain": par("arm_gain_rad_per_mps"),
             "arm_delay": np.round(par("arm_delay_s") / dt).astype(int)}
 

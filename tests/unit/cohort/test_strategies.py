@@ -11,7 +11,7 @@ from stabmargin.cohort.dynamics import simulate_sagittal
 from stabmargin.cohort.models import sagittal_chain
 from stabmargin.cohort.simulate import _inputs, _sagittal_gains
 
-HIP_KEYS = ("w", "hip_gain", "hip_limit", "ankle_relief", "platform_vel")
+HIP_KEYS = ("w", "hip_gain", "hip_limit", "platform_vel")
 
 
 def _backward_pair(cfg):
@@ -61,3 +61,17 @@ def test_hip_strategy_counter_rotates_trunk_and_legs(cohort_cfg):
     assert peak(leg)[1] < peak(leg)[0]
     arm = q[:, win, 1] - q[:, win, 2]                  # shoulder flexion (hands forward)
     assert peak(arm - arm[:, :1]).min() > 0.02         # the arms react, through the dynamics
+
+
+def test_every_default_participant_stays_upright_in_the_sagittal_perturbations(cohort_cfg):
+    """A guard: with the default distributions (stiffness, hip preference, delays) no body of
+    the 10 falls over in a forward or backward perturbation (a bug did: 300° of leg angle)."""
+    from stabmargin.cohort.simulate import simulate
+    cfg = copy.deepcopy(cohort_cfg)
+    cfg["burn_in_s"], cfg["repeats"] = 0.5, 2
+    cfg["durations_s"] = dict(cfg["durations_s"], perturbation=3.0)
+    people, trials = build(cfg, cfg["n_participants"])
+    picked = [t for t in trials if t.direction in ("forward", "backward")]
+    for start in range(0, len(picked), 20):
+        for t, out in zip(picked[start:start + 20], simulate(picked[start:start + 20], cfg)):
+            assert np.abs(out["theta"][:, :2]).max() < np.radians(20), (t.participant.pid, t.name)
