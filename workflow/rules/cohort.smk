@@ -18,7 +18,7 @@ if config["dataset"]["simulated"]:
             c3d=[f for files in COHORT_C3D.values() for f in files],
             truth=[str(_COHORT / "truth" / f"{pid}_{t}.parquet") for pid in PARTICIPANTS
                    for t in _COHORT_TRIALS]
-            + [str(_COHORT / "truth" / name) for name in ("trials_truth.tsv", "gaps.tsv")],
+            + [str(_COHORT / "truth" / name) for name in ("trials_truth.tsv", "gaps.tsv", "links.tsv", "bodies.tsv")],
         conda:
             "../envs/stabmargin.yaml"
         log:
