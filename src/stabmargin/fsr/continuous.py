@@ -75,16 +75,23 @@ def unbridged(xq: np.ndarray, x_ok: np.ndarray, x_bad) -> np.ndarray:
     return ok
 
 
-def pchip_unbridged(x: np.ndarray, y: np.ndarray, xq: np.ndarray, axis: int = 0) -> np.ndarray:
-    """Shape-preserving (PCHIP) interpolation at ``xq`` through the finite values of ``y`` (1-D,
-    over increasing ``x``); NaN values are failed points: left out, never bridged, never
-    extrapolated over (:func:`unbridged`). Fewer than 2 finite values: all NaN."""
-    x, y, xq = np.asarray(x, float), np.asarray(y, float), np.asarray(xq, float)
+def pchip_unbridged(x: np.ndarray, y: np.ndarray):
+    """Shape-preserving (PCHIP) interpolant through the finite values of ``y`` (1-D, over
+    increasing ``x``), as a function of the query points; NaN values are failed points: left
+    out, never bridged, never extrapolated over (:func:`unbridged`). Fewer than 2 finite
+    values: NaN everywhere. Built once, evaluated as often as needed."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
     good = np.isfinite(y)
     if good.sum() < 2:
-        return np.full(xq.shape, np.nan)
-    values = PchipInterpolator(x[good], y[good], extrapolate=False)(xq)
-    return np.where(unbridged(xq, x[good], x[~good]), values, np.nan)
+        return lambda xq: np.full(np.shape(xq), np.nan)
+    spline = PchipInterpolator(x[good], y[good], extrapolate=False)
+    x_ok, x_bad = x[good], x[~good]
+
+    def evaluate(xq):
+        xq = np.asarray(xq, float)
+        return np.where(unbridged(xq, x_ok, x_bad), spline(xq), np.nan)
+
+    return evaluate
 
 
 class BoundarySurface:
@@ -115,7 +122,10 @@ class BoundarySurface:
         for i, tau in enumerate(self.instants):
             at = pts[np.isclose(pts["platform_time_s"], tau)]
             y = np.where(ok[at.index], at["boundary_m"].astype(float), np.nan)
-            self.grid[i] = pchip_unbridged(at["cbar"].to_numpy(float), y, self.cbar)
+            self.grid[i] = pchip_unbridged(at["cbar"].to_numpy(float), y)(self.cbar)
+        # along t, one interpolant per c̄ grid column, built once for every later query
+        self._columns = [pchip_unbridged(self.instants, self.grid[:, j])
+                         for j in range(len(self.cbar))] if len(self.instants) > 1 else []
 
     def at_instants(self, platform_time_s: np.ndarray) -> np.ndarray:
         """The surface on the c̄ grid at the given times: (n_times, n_cbar), m."""
@@ -123,8 +133,7 @@ class BoundarySurface:
                      self.instants[-1])
         if len(self.instants) == 1:
             return np.repeat(self.grid, len(tq), axis=0)
-        return np.column_stack([pchip_unbridged(self.instants, self.grid[:, j], tq)
-                                for j in range(len(self.cbar))])
+        return np.column_stack([column(tq) for column in self._columns])
 
     def __call__(self, cbar, platform_time_s) -> np.ndarray:
         """Boundary (m) at each (c̄, t) pair; NaN outside c̄ in [0, 1] or where undefined."""

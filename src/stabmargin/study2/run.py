@@ -19,22 +19,32 @@ NO_PLATFORM = ("not available: the platform's motion is not tracked (no platform
                "P1 and P2, instants of the platform velocity, cannot be found")
 
 
-def lateral_tables(results: Path, fsr_by_rule: dict[str, pd.DataFrame], cfg: dict,
+def read_processed(results: Path, cfg: dict) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """The trial chain's QC table and, per participant, the time series of the segment model's
+    reference variant (WFM: the thesis' 13-segment Winter model): read once, used by every table
+    of the lateral stage."""
+    from stabmargin.kinematics.segments import SegmentModel
+
+    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
+    qc = pd.read_parquet(results / "study1" / "qc.parquet")
+    series = {pid: pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
+                                   filters=[("model", "==", reference)])
+              for pid in qc["participant"].unique()}
+    return qc, series
+
+
+def lateral_tables(processed, fsr_by_rule: dict[str, pd.DataFrame], cfg: dict,
                    fsr_of=None, large_left_only: bool = False) -> tuple[pd.DataFrame, pd.DataFrame]:
     """ξ rows (start-state rule × trial × event × FSR model) and the per-trial strategy QC of the
     whole cohort, from the CoM of the segment model's reference variant (WFM: the thesis'
     13-segment Winter model); one set of rows per continuous FSR in ``fsr_by_rule``.
     ``fsr_of(participant, rule)``: the FSR to use instead (the subject-specific ones);
-    ``large_left_only``: no quiet-stance rows."""
-    from stabmargin.kinematics.segments import SegmentModel
-
-    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
-    qc = pd.read_parquet(results / "study1" / "qc.parquet")
+    ``large_left_only``: no quiet-stance rows. ``processed``: :func:`read_processed`'s."""
+    qc, series = processed
     threshold = cfg["lateral"]["strategy_threshold_m"]
     rows, decisions = [], []
     for pid, trials in qc.groupby("participant"):
-        ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
-                                 filters=[("model", "==", reference)])
+        ts_all = series[pid]
         for t in trials.itertuples():
             ids = {"participant": pid, "trial": t.trial}
             ts = ts_all[ts_all["trial"] == t.trial]
@@ -78,20 +88,18 @@ def read_surface(path, rule: str, fsr: pd.DataFrame) -> dict:
             "end_s": float(points["platform_time_s"].max())}
 
 
-def xi_tables(results: Path, decisions: pd.DataFrame, rule: str, surface: dict,
-              cfg: dict) -> dict[str, pd.DataFrame]:
+def xi_tables(processed, decisions: pd.DataFrame, rule: str,
+              surface: dict) -> dict[str, pd.DataFrame]:
     """ξ(t) of every large leftward trial against the time-resolved FSR (``xi_series``), its
     minimum and time per trial (``xi_summary``) and per strategy (``table_xi``)."""
-    from stabmargin.kinematics.segments import SegmentModel
     from stabmargin.study2 import xi_series as xs
 
-    reference = SegmentModel.from_yaml(cfg["segment_model"]).reference
-    qc = pd.read_parquet(results / "study1" / "qc.parquet").set_index(["participant", "trial"])
+    qc, by_participant = processed
+    qc = qc.set_index(["participant", "trial"])
     series = []
     tracked = decisions[decisions["note"] != NO_PLATFORM] if "note" in decisions else decisions
     for pid, trials in tracked.groupby("participant"):
-        ts_all = pd.read_parquet(results / "study1" / "participants" / pid / "timeseries.parquet",
-                                 filters=[("model", "==", reference)])
+        ts_all = by_participant[pid]
         for d in trials.itertuples():
             t = qc.loc[(pid, d.trial)]
             ids = {"start_state": rule, "participant": pid, "trial": d.trial,
@@ -109,7 +117,7 @@ def xi_tables(results: Path, decisions: pd.DataFrame, rule: str, surface: dict,
             "table_xi": xs.xi_strategy_table(summary)}
 
 
-def subject_tables(results: Path, mos: pd.DataFrame, anova: pd.DataFrame, rule: str,
+def subject_tables(processed, mos: pd.DataFrame, anova: pd.DataFrame, rule: str,
                    subjects_csv, cfg: dict) -> dict[str, pd.DataFrame]:
     """ξ at P1/P2 with each participant's own FSR (``mos_subject``), its change against the
     generic FSR per trial (``subject_specific``) and per event x strategy x model
@@ -122,7 +130,7 @@ def subject_tables(results: Path, mos: pd.DataFrame, anova: pd.DataFrame, rule: 
     if missing:
         raise ValueError(f"{subjects_csv}: no subject-specific FSR of participant(s) {missing}")
     by_rule = {rule: None}
-    rows, _ = lateral_tables(results, by_rule, cfg, fsr_of=lambda pid, _rule: own_fsr[pid],
+    rows, _ = lateral_tables(processed, by_rule, cfg, fsr_of=lambda pid, _rule: own_fsr[pid],
                              large_left_only=True)
     anova_own = event_anovas(rows, cfg)["anova"]
     changes = sc.change_table(mos, rows)
@@ -234,7 +242,8 @@ def cmd_lateral(args) -> None:
     by_rule = {r: lateral.read_continuous_fsr(args.fsr, r if in_file else None)
                for r in [rule] + [r for r in rules if r != rule]}
     fsr = by_rule[rule]
-    mos_all, decisions = lateral_tables(results, by_rule, cfg)
+    processed = read_processed(results, cfg)
+    mos_all, decisions = lateral_tables(processed, by_rule, cfg)
     if mos_all.empty:
         untracked = [f"{d['participant']}/{d['trial']}" for d in decisions.to_dict("records")
                      if d.get("note") == NO_PLATFORM] if len(decisions) else []
@@ -243,10 +252,10 @@ def cmd_lateral(args) -> None:
             "and P1/P2 are instants of the platform's motion; run without the FSR stages "
             "(fsr.enabled: false) or with the platform tracked" if untracked else ""))
     surface = read_surface(args.surface, rule, fsr) if args.surface else None
-    xi = xi_tables(results, decisions, rule, surface, cfg) if surface else {}
+    xi = xi_tables(processed, decisions, rule, surface) if surface else {}
     mos = mos_all[mos_all["start_state"] == rule].reset_index(drop=True)
     analyses = event_anovas(mos, cfg)
-    own = subject_tables(results, mos, analyses["anova"], rule, args.subjects, cfg) \
+    own = subject_tables(processed, mos, analyses["anova"], rule, args.subjects, cfg) \
         if args.subjects else {}
     table = lateral.summary_table(mos)
     has_quiet = bool((mos["event"] == "quiet").any())

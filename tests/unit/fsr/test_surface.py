@@ -57,11 +57,11 @@ def test_pchip_never_bridges_or_extrapolates_a_failed_point():
     x = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
     y = np.array([1.0, 2.0, np.nan, 4.0, 5.0])
     xq = np.linspace(0, 1, 101)
-    out = pchip_unbridged(x, y, xq)
+    out = pchip_unbridged(x, y)(xq)
     assert np.isnan(out[(xq > 0.25) & (xq < 0.75)]).all()
     assert np.isfinite(out[(xq <= 0.25) | (xq >= 0.75)]).all()
     assert out[xq == 0.25] == pytest.approx(2.0)
-    linear = pchip_unbridged(x[:2], y[:2], np.array([0.1, 0.3]))
+    linear = pchip_unbridged(x[:2], y[:2])(np.array([0.1, 0.3]))
     assert linear[0] == pytest.approx(1.4) and np.isnan(linear[1])
 
 
