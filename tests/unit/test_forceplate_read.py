@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import stabmargin.io.c3d as c3d_io
+from helpers.plates import one_plate_c3d
 from stabmargin.config import schema_defaults
 from stabmargin.io.forceplates import read_force_plates, read_trial
 from stabmargin.pipeline.forceplates import plates_table
@@ -35,24 +36,11 @@ def _plate_file(path, ptype=2, zero=(1, 0), offset=None, unloaded=0, n_frames=10
         samples = np.linalg.solve(cal, samples)
     if offset is not None:
         samples = samples + np.asarray(offset, float)[:, None]
-    c3d = ezc3d.c3d()
-    c3d["parameters"]["POINT"]["RATE"]["value"] = [100.0]
-    c3d["parameters"]["POINT"]["LABELS"]["value"] = ["M"]
-    c3d["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
-    c3d["parameters"]["ANALOG"]["RATE"]["value"] = [100.0 * k]
-    c3d["parameters"]["ANALOG"]["LABELS"]["value"] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
-    c3d["parameters"]["ANALOG"]["UNITS"]["value"] = ["N"] * 3 + ["Nmm"] * 3
-    c3d["data"]["points"] = np.ones((4, 1, n_frames))
-    c3d["data"]["analogs"] = samples[None]
-    fp = c3d["parameters"]["FORCE_PLATFORM"]
-    fp["USED"]["value"] = np.array([1])
-    fp["TYPE"]["value"] = np.array([ptype])
-    fp["ZERO"]["value"] = np.array(zero)
-    fp["CHANNEL"]["value"] = np.arange(1, 7)[:, None]
     # x axis = corner 2 -> 1 = lab x, z = x × (corner 4 -> 1) = lab −z
-    fp["CORNERS"]["value"] = np.array([[250, -250, 0], [-250, -250, 0], [-250, 250, 0],
-                                       [250, 250, 0]], float).T[:, :, None]
-    fp["ORIGIN"]["value"] = np.array([[0.0], [0.0], [DEPTH_MM]])
+    corners = np.array([[250, -250, 0], [-250, -250, 0], [-250, 250, 0], [250, 250, 0]], float)
+    c3d = one_plate_c3d(samples, np.ones((4, 1, n_frames)), ptype, corners, [0.0, 0.0, DEPTH_MM],
+                        zero)
+    fp = c3d["parameters"]["FORCE_PLATFORM"]
     if cal is not None:
         fp["CAL_MATRIX"]["value"] = np.asarray(cal, float)[:, :, None]
     c3d.write(str(path))

@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from helpers.plates import one_plate_c3d
 from stabmargin.config import load_config, schema_defaults
 from stabmargin.io.c3d import read_c3d, write_c3d
 from stabmargin.io.forceplates import read_force_plates
@@ -37,29 +38,14 @@ def _synthetic_plate(path, grf_n=GRF_N, n_frames=200, k=10):
     moment_centre_p = np.cross(r_p, force_p) + PLATE_TO_LAB.T @ [0, 0, FREE_MOMENT_NMM]
     # moment about the transducer from the moment about the surface centre: M_o = M_c + o × F
     moment_origin_p = moment_centre_p + np.cross(ORIGIN_MM, force_p)
-    c3d = ezc3d.c3d()
-    c3d["parameters"]["POINT"]["RATE"]["value"] = [100.0]
-    c3d["parameters"]["POINT"]["LABELS"]["value"] = ["M"]
-    c3d["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
-    c3d["parameters"]["ANALOG"]["RATE"]["value"] = [100.0 * k]
-    c3d["parameters"]["ANALOG"]["LABELS"]["value"] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
-    c3d["parameters"]["ANALOG"]["UNITS"]["value"] = ["N"] * 3 + ["Nmm"] * 3
     points = np.ones((4, 1, n_frames))
     points[:3] = 100.0
-    c3d["data"]["points"] = points
     channels = np.concatenate([force_p, moment_origin_p])
-    c3d["data"]["analogs"] = np.tile(channels[None, :, None], (1, 1, n_frames * k))
     corners = CENTRE_MM + np.array([[250, -250, 0], [-250, -250, 0], [-250, 250, 0],
                                     [250, 250, 0]], float)
-    # the default file has a FORCE_PLATFORM group of float parameters; ezc3d's plate module wants
-    # USED, TYPE and CHANNEL as integers, which the writer takes from the arrays' dtype
-    fp = c3d["parameters"]["FORCE_PLATFORM"]
-    fp["USED"]["value"] = np.array([1])
-    fp["TYPE"]["value"] = np.array([2])
-    fp["ZERO"]["value"] = np.array([1, 0])
-    fp["CHANNEL"]["value"] = np.arange(1, 7)[:, None]
-    fp["CORNERS"]["value"] = corners.T[:, :, None]
-    fp["ORIGIN"]["value"] = (-ORIGIN_MM)[:, None]  # stored as files usually do, z > 0
+    # ORIGIN stored as files usually do, z > 0
+    c3d = one_plate_c3d(np.tile(channels[:, None], (1, n_frames * k)), points, 2, corners,
+                        -ORIGIN_MM)
     c3d.write(str(path))
     return path
 

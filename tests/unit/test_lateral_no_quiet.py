@@ -2,6 +2,7 @@
 needs a quiet trial (its ξ rows of Table 6.3, its ANOVA) says it is not available and why."""
 import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -29,13 +30,9 @@ def _fsr(tmp_path, l_b=0.3):
     return tmp_path / "fsr_continuous.csv"
 
 
-def test_lateral_runs_without_quiet_trials_and_says_what_is_missing(small_cohort, tmp_path):
-    cfg = dict(small_cohort["config"])
-    sheet = pd.read_csv(small_cohort["dir"] / "trials.tsv", sep="\t", dtype=str,
-                        keep_default_na=False)
-    sheet = sheet[sheet["condition"] != "quiet"]
-    sheet.to_csv(tmp_path / "trials.tsv", sep="\t", index=False)
-    cfg["dataset"] = dict(cfg["dataset"], trials=str(tmp_path / "trials.tsv"))
+def _processed_p01(cfg: dict, tmp_path) -> Path:
+    """P01 run through the trial chain into ``tmp_path/results`` as the workflow lays it out
+    (timeseries, QC), with the configuration beside it as ``cfg.yaml``; the results folder."""
     person, trials = participant_sheets(cfg["dataset"], "P01")
     tables = process_participant(cfg, person, trials)
     results = tmp_path / "results"
@@ -43,8 +40,18 @@ def test_lateral_runs_without_quiet_trials_and_says_what_is_missing(small_cohort
     out.mkdir(parents=True)
     write_tables(tables, {k: out / f"{k}.parquet" for k in ("timeseries", "qc")})
     tables["qc"].to_parquet(results / "study1" / "qc.parquet")
-    cfg["results_dir"] = str(results)
-    (tmp_path / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    (tmp_path / "cfg.yaml").write_text(yaml.safe_dump({**cfg, "results_dir": str(results)}))
+    return results
+
+
+def test_lateral_runs_without_quiet_trials_and_says_what_is_missing(small_cohort, tmp_path):
+    cfg = dict(small_cohort["config"])
+    sheet = pd.read_csv(small_cohort["dir"] / "trials.tsv", sep="\t", dtype=str,
+                        keep_default_na=False)
+    sheet = sheet[sheet["condition"] != "quiet"]
+    sheet.to_csv(tmp_path / "trials.tsv", sep="\t", index=False)
+    cfg["dataset"] = dict(cfg["dataset"], trials=str(tmp_path / "trials.tsv"))
+    results = _processed_p01(cfg, tmp_path)
 
     assert main(["lateral", "--config", str(tmp_path / "cfg.yaml"),
                  "--fsr", str(_fsr(tmp_path))]) == 0
@@ -81,15 +88,7 @@ def test_lateral_without_platform_markers_says_why_nothing_can_be_analysed(small
                                                       velocity_frame="lab"))
     cfg["dataset"] = dict(cfg["dataset"], trials=str(data / "trials.tsv"), root=str(data),
                           participants=str(data / "participants.tsv"))
-    person, trials = participant_sheets(cfg["dataset"], "P01")
-    tables = process_participant(cfg, person, trials)
-    results = tmp_path / "results"
-    out = results / "study1" / "participants" / "P01"
-    out.mkdir(parents=True)
-    write_tables(tables, {k: out / f"{k}.parquet" for k in ("timeseries", "qc")})
-    tables["qc"].to_parquet(results / "study1" / "qc.parquet")
-    cfg["results_dir"] = str(results)
-    (tmp_path / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    results = _processed_p01(cfg, tmp_path)
     assert main(["lateral", "--config", str(tmp_path / "cfg.yaml"),
                  "--fsr", str(_fsr(tmp_path))]) == 1
     err = capsys.readouterr().err
